@@ -1,0 +1,1 @@
+//! CAN protocol (to be written).
