@@ -6,7 +6,16 @@
 //! failure is an error value. It does no I/O. Drivers move a real or
 //! simulated robot and feed the results back into an [`identify::Identifier`].
 #![no_std]
-#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing, clippy::panic))]
+#![cfg_attr(
+    not(test),
+    deny(
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::indexing_slicing,
+        clippy::panic
+    )
+)]
 
 pub mod capacity;
+pub mod geometry;
 pub mod wire;

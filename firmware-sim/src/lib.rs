@@ -1,0 +1,1 @@
+//! Emulated CAN joint modules.

@@ -1,0 +1,1 @@
+//! bodyschema host library.
