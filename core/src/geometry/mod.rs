@@ -23,3 +23,5 @@ pub type Point = nalgebra::Point3<Real>;
 pub type Vector = nalgebra::Vector3<Real>;
 /// A rigid transform (rotation then translation).
 pub type Pose = nalgebra::Isometry3<Real>;
+/// A pure translation.
+pub type Translation = nalgebra::Translation3<Real>;

@@ -1,0 +1,436 @@
+//! The identifier: a sans-IO state machine that runs the whole method.
+//!
+//! A driver asks [`Identifier::next_action`] where to move, makes the move on
+//! a real or simulated robot, and reports the collision flag and the encoder
+//! reading with [`Identifier::observe`]. The identifier never sleeps, reads a
+//! clock or touches a bus. Each iteration runs `tests_per_iteration` tests
+//! (Algorithm 1 and eq. 4), then checks the stop rules, then evolves the
+//! population (section III-A).
+//!
+//! Stop rules, both always evaluated and reported:
+//! - truth (simulation only): the fittest model equals the hidden truth;
+//! - confident (needs no truth): the same model has been the unique fittest
+//!   with no missed prediction for `confirm_tests` consecutive tests.
+
+use crate::evolve::{EvolutionParams, EvolutionStats, ModelBank, Population, evolve};
+use crate::kinematics::{JointVector, Model, PosedRobot, Robot};
+use crate::select::{SelectParams, Selection, select_test};
+use crate::space::ModelSpace;
+use crate::world::World;
+use rand_core::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+/// Everything the method needs besides the robot, the world and the space.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Params {
+    /// μ + λ.
+    pub population: usize,
+    pub evolution: EvolutionParams,
+    pub selection: SelectParams,
+    pub tests_per_iteration: u32,
+    pub max_iterations: u32,
+    /// Tests the confident rule needs (0 disables it).
+    pub confirm_tests: u32,
+    pub stop_rule: StopRule,
+}
+
+/// Which rule ends the run. Both are reported either way.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StopRule {
+    /// Stop when the fittest model equals the truth (simulation only).
+    Truth,
+    /// Stop when the confident rule fires (for a real robot).
+    Confident,
+}
+
+/// Why [`Identifier::new`] or [`Identifier::observe`] refused.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Error {
+    /// μ + λ is zero, above the population capacity `P`, or not a multiple
+    /// of `1 + λ/μ`.
+    PopulationSize { population: usize, capacity: usize, per_family: usize },
+    /// μ + λ exceeds the number of models M.
+    PopulationExceedsSpace { population: usize, models: u64 },
+    /// The bank cannot hold μ + λ + λ·(max_iterations − 1) models.
+    BankTooSmall { needed: usize, capacity: usize },
+    /// A parameter is out of range; the name says which.
+    Parameter(&'static str),
+    /// The truth or the start is not a model of the space / not a valid
+    /// configuration.
+    TruthNotInSpace,
+    StartOutsideLimits,
+    /// `observe` without a pending `MoveTo`, or after the run finished.
+    NotMoving,
+    /// The reading has the wrong length or non-finite values.
+    BadReading,
+}
+
+impl core::fmt::Display for Error {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            Error::PopulationSize { population, capacity, per_family } => write!(
+                f,
+                "population {population} must be between 1 and {capacity} and a multiple of {per_family} (1 + children per parent)"
+            ),
+            Error::PopulationExceedsSpace { population, models } => {
+                write!(f, "population {population} is larger than the {models} models of the space")
+            }
+            Error::BankTooSmall { needed, capacity } => {
+                write!(f, "the model bank holds {capacity} models but the run may examine {needed}")
+            }
+            Error::Parameter(name) => write!(f, "parameter out of range: {name}"),
+            Error::TruthNotInSpace => f.write_str("the true model is not in the model space"),
+            Error::StartOutsideLimits => f.write_str("the start configuration is outside the joint limits"),
+            Error::NotMoving => f.write_str("observe() without a pending move"),
+            Error::BadReading => f.write_str("the joint reading has the wrong length or a non-finite value"),
+        }
+    }
+}
+
+/// What the driver should do next.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Action {
+    /// Move along the straight joint-space line to this target (within the
+    /// joint limits), stop at contact and go back, then call `observe`.
+    MoveTo(JointVector),
+    Finished(Outcome),
+}
+
+/// Why the run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StopReason {
+    FoundTruth,
+    Confident,
+    MaxIterations,
+}
+
+/// The result of a run; also available while running.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outcome {
+    pub reason: StopReason,
+    /// φ_g: the fittest model of the last iteration.
+    pub fittest: Model,
+    pub iterations: u32,
+    pub tests: u32,
+    pub collisions: u32,
+    /// Distinct models examined (the bank's size).
+    pub models_examined: usize,
+    /// Iteration at whose end the truth rule held first, if it did.
+    pub truth_found_at: Option<u32>,
+    /// The first time the confident rule fired: iteration and model.
+    pub confident: Option<(u32, Model)>,
+    pub evolution: EvolutionStats,
+}
+
+/// Reported by `observe` when an iteration ends.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IterationEnd {
+    pub iteration: u32,
+    pub fittest: Model,
+    /// h of the fittest model.
+    pub fittest_error: f32,
+}
+
+#[derive(Clone, Debug)]
+enum State<const P: usize> {
+    Ready,
+    Moving(Selection<P>),
+    Finished(StopReason),
+}
+
+/// The identifier for a population of at most `P` models and a bank of `B`.
+#[derive(Clone, Debug)]
+pub struct Identifier<S, const P: usize, const B: usize> {
+    robot: Robot,
+    world: World,
+    space: S,
+    params: Params,
+    truth: Option<Model>,
+    population: Population<P>,
+    bank: ModelBank<B>,
+    rng: Xoshiro256PlusPlus,
+    scratch: PosedRobot,
+    q0: JointVector,
+    state: State<P>,
+    iteration: u32,
+    test_in_iteration: u32,
+    tests: u32,
+    collisions: u32,
+    truth_found_at: Option<u32>,
+    confident: Option<(u32, Model)>,
+    leader: Option<(u64, u32)>,
+    last_fittest: Option<Model>,
+    evolution: EvolutionStats,
+}
+
+impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
+    /// A new run from the start configuration `start`. `truth` is the hidden
+    /// true model, known only in simulation.
+    pub fn new(
+        robot: Robot,
+        world: World,
+        space: S,
+        params: Params,
+        start: JointVector,
+        seed: u64,
+        truth: Option<Model>,
+    ) -> Result<Self, Error> {
+        let population = params.population;
+        let per_family = params.evolution.children_per_parent + 1;
+        if population == 0 || population > P || population % per_family != 0 {
+            return Err(Error::PopulationSize { population, capacity: P, per_family });
+        }
+        if population as u64 > space.size() {
+            return Err(Error::PopulationExceedsSpace { population, models: space.size() });
+        }
+        let children = population - population / per_family;
+        let needed = population + children * (params.max_iterations.max(1) as usize - 1);
+        if needed > B {
+            return Err(Error::BankTooSmall { needed, capacity: B });
+        }
+        check_params(&params)?;
+        if truth.is_some_and(|t| space.rank(&t).is_none()) {
+            return Err(Error::TruthNotInSpace);
+        }
+        if params.stop_rule == StopRule::Truth && truth.is_none() {
+            return Err(Error::Parameter("stop_rule = truth needs a true model"));
+        }
+        if !robot.within_limits(&start) {
+            return Err(Error::StartOutsideLimits);
+        }
+        let mut identifier = Identifier {
+            robot,
+            world,
+            space,
+            params,
+            truth,
+            population: Population::new(),
+            bank: ModelBank::new(),
+            rng: Xoshiro256PlusPlus::seed_from_u64(seed),
+            scratch: PosedRobot::default(),
+            q0: start,
+            state: State::Ready,
+            iteration: 1,
+            test_in_iteration: 0,
+            tests: 0,
+            collisions: 0,
+            truth_found_at: None,
+            confident: None,
+            leader: None,
+            last_fittest: None,
+            evolution: EvolutionStats::default(),
+        };
+        identifier.seed_population();
+        Ok(identifier)
+    }
+
+    /// μ + λ distinct random models (the space holds at least that many).
+    fn seed_population(&mut self) {
+        let attempts = self.params.population * self.params.evolution.max_redraws.max(1) as usize;
+        for _ in 0..attempts.max(self.params.population) {
+            if self.population.len() == self.params.population {
+                break;
+            }
+            let model = self.space.random(&mut self.rng);
+            if let Some(rank) = self.space.rank(&model) {
+                if let Ok(true) = self.bank.insert(rank) {
+                    self.population.push(model, rank);
+                }
+            }
+        }
+        // Nearly exhausted tiny spaces: fill by rank order.
+        let mut rank = 0;
+        while self.population.len() < self.params.population && rank < self.space.size() {
+            if let (Some(model), Ok(true)) = (self.space.unrank(rank), self.bank.insert(rank)) {
+                self.population.push(model, rank);
+            }
+            rank += 1;
+        }
+    }
+
+    /// The next thing to do. Computing a new test runs Algorithm 1 (the
+    /// expensive part); asking again before `observe` returns the same move.
+    pub fn next_action(&mut self) -> Action {
+        match &self.state {
+            State::Finished(reason) => Action::Finished(self.outcome_with(*reason)),
+            State::Moving(selection) => Action::MoveTo(selection.target),
+            State::Ready => {
+                let selection = select_test(
+                    &self.robot,
+                    &self.world,
+                    &self.population,
+                    &self.q0,
+                    &self.params.selection,
+                    &mut self.rng,
+                    &mut self.scratch,
+                );
+                let target = selection.target;
+                self.state = State::Moving(selection);
+                Action::MoveTo(target)
+            }
+        }
+    }
+
+    /// The result of the pending move: whether the collision sensor fired on
+    /// the way, and the encoder reading once the robot has stopped (at the
+    /// target, or back at the start after a contact).
+    pub fn observe(&mut self, collided: bool, reading: &JointVector) -> Result<Option<IterationEnd>, Error> {
+        let State::Moving(selection) = &self.state else {
+            return Err(Error::NotMoving);
+        };
+        if reading.len() != self.robot.module_count() || !reading.is_finite() {
+            return Err(Error::BadReading);
+        }
+        self.population.record(collided, &selection.predicted);
+        self.q0 = self.robot.clamp(reading);
+        self.tests += 1;
+        self.collisions += u32::from(collided);
+        self.test_in_iteration += 1;
+        self.state = State::Ready;
+        if self.test_in_iteration < self.params.tests_per_iteration {
+            return Ok(None);
+        }
+        Ok(self.end_iteration())
+    }
+
+    fn end_iteration(&mut self) -> Option<IterationEnd> {
+        let slot = self.population.fittest()?;
+        let fittest = *self.population.models().get(slot)?;
+        let error = self.population.error().get(slot).copied().unwrap_or(0.0);
+        let end = IterationEnd { iteration: self.iteration, fittest, fittest_error: error };
+        self.last_fittest = Some(fittest);
+
+        if self.truth_found_at.is_none() && self.truth == Some(fittest) {
+            self.truth_found_at = Some(self.iteration);
+        }
+        self.update_confidence(slot);
+
+        let stop = match self.params.stop_rule {
+            StopRule::Truth if self.truth_found_at.is_some() => Some(StopReason::FoundTruth),
+            StopRule::Confident if self.confident.is_some() => Some(StopReason::Confident),
+            _ if self.iteration >= self.params.max_iterations => Some(StopReason::MaxIterations),
+            _ => None,
+        };
+        if let Some(reason) = stop {
+            self.state = State::Finished(reason);
+            return Some(end);
+        }
+        let parents = self.params.population / (self.params.evolution.children_per_parent + 1);
+        evolve(
+            &self.space,
+            &mut self.population,
+            &mut self.bank,
+            parents,
+            &self.params.evolution,
+            &mut self.rng,
+            &mut self.evolution,
+        );
+        self.iteration += 1;
+        self.test_in_iteration = 0;
+        Some(end)
+    }
+
+    fn update_confidence(&mut self, slot: usize) {
+        let error = self.population.error();
+        let h = error.get(slot).copied().unwrap_or(f32::INFINITY);
+        let unique = error.iter().enumerate().all(|(i, &other)| i == slot || other > h);
+        let clean = self.population.misses().get(slot) == Some(&0);
+        let rank = self.population.ranks().get(slot).copied();
+        self.leader = match (unique && clean, rank, self.leader) {
+            (true, Some(rank), Some((leader, tests))) if leader == rank => {
+                Some((rank, tests + self.test_in_iteration))
+            }
+            (true, Some(rank), _) => Some((rank, self.test_in_iteration)),
+            _ => None,
+        };
+        if let Some((rank, tests)) = self.leader {
+            let confirm = self.params.confirm_tests;
+            if confirm > 0 && tests >= confirm && self.confident.is_none() {
+                if let Some(model) = self.space.unrank(rank) {
+                    self.confident = Some((self.iteration, model));
+                }
+            }
+        }
+    }
+
+    fn outcome_with(&self, reason: StopReason) -> Outcome {
+        let fittest = self
+            .last_fittest
+            .or_else(|| self.population.fittest().and_then(|s| self.population.models().get(s).copied()))
+            .unwrap_or_else(|| Model::nominal(&self.robot));
+        Outcome {
+            reason,
+            fittest,
+            iterations: self.iteration,
+            tests: self.tests,
+            collisions: self.collisions,
+            models_examined: self.bank.len(),
+            truth_found_at: self.truth_found_at,
+            confident: self.confident,
+            evolution: self.evolution,
+        }
+    }
+
+    /// The run so far, as if it stopped now at the iteration limit.
+    pub fn outcome(&self) -> Outcome {
+        match self.state {
+            State::Finished(reason) => self.outcome_with(reason),
+            _ => self.outcome_with(StopReason::MaxIterations),
+        }
+    }
+
+    pub fn is_finished(&self) -> bool {
+        matches!(self.state, State::Finished(_))
+    }
+
+    /// The configuration the identifier believes the robot is at.
+    pub fn q0(&self) -> &JointVector {
+        &self.q0
+    }
+
+    pub fn iteration(&self) -> u32 {
+        self.iteration
+    }
+
+    pub fn population(&self) -> &Population<P> {
+        &self.population
+    }
+
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    pub fn space(&self) -> &S {
+        &self.space
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+}
+
+fn check_params(params: &Params) -> Result<(), Error> {
+    use crate::select::{MAX_PATH_CHECKS, MAX_SAMPLES};
+    let s = &params.selection;
+    let e = &params.evolution;
+    let checks: [(bool, &'static str); 10] = [
+        (s.proposals >= 1, "alpha must be at least 1"),
+        ((1..=MAX_SAMPLES).contains(&s.samples), "beta must be between 1 and 8"),
+        ((1..=params.population).contains(&s.judges), "gamma must be between 1 and the population"),
+        (s.step_size.is_finite() && s.step_size > 0.0, "step_size must be positive"),
+        ((1..=MAX_PATH_CHECKS).contains(&s.path_checks), "path_checks must be between 1 and 8"),
+        (params.tests_per_iteration >= 1, "tests_per_iteration must be at least 1"),
+        (params.max_iterations >= 1, "max_iterations must be at least 1"),
+        (e.tournament >= 1, "tournament must be at least 1"),
+        ((0.0..=1.0).contains(&e.seed_probability), "seed_probability must be in [0, 1]"),
+        (e.max_redraws >= 1, "max_redraws must be at least 1"),
+    ];
+    match checks.iter().find(|(ok, _)| !ok) {
+        Some((_, name)) => Err(Error::Parameter(name)),
+        None => Ok(()),
+    }
+}

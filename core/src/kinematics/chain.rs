@@ -1,0 +1,114 @@
+use super::{Axis, JointKind, JointVector, Model, Robot};
+use crate::capacity::{MAX_ARMS, MAX_CAPSULES, MAX_MODULES};
+use crate::geometry::{Capsule, Pose, Sphere, Translation, Vector};
+use nalgebra::{Quaternion, UnitQuaternion};
+
+/// The joint motions of every module at one joint vector. They depend on the
+/// joint value and the axis only, not on where a model puts the module, so
+/// one `JointMotions` serves every candidate model at that joint vector.
+#[derive(Clone, Copy, Debug)]
+pub struct JointMotions {
+    q: JointVector,
+    half_sin: [f32; MAX_MODULES],
+    half_cos: [f32; MAX_MODULES],
+    prismatic: [bool; MAX_MODULES],
+}
+
+impl JointMotions {
+    pub fn new(robot: &Robot, q: &JointVector) -> Self {
+        let mut motions = JointMotions {
+            q: *q,
+            half_sin: [0.0; MAX_MODULES],
+            half_cos: [1.0; MAX_MODULES],
+            prismatic: [false; MAX_MODULES],
+        };
+        let terms = motions
+            .half_sin
+            .iter_mut()
+            .zip(motions.half_cos.iter_mut())
+            .zip(motions.prismatic.iter_mut());
+        for ((module, ((sin, cos), prismatic)), value) in robot.modules().iter().zip(terms).zip(q.as_slice()) {
+            match module.joint.kind {
+                JointKind::Revolute => (*sin, *cos) = libm::sincosf(value * 0.5),
+                JointKind::Prismatic => *prismatic = true,
+            }
+        }
+        motions
+    }
+
+    pub fn q(&self) -> &JointVector {
+        &self.q
+    }
+
+    /// The motion of module `module`'s joint about (or along) `axis`.
+    #[inline]
+    pub fn motion(&self, module: usize, axis: Axis) -> Pose {
+        let (s, c) = (
+            self.half_sin.get(module).copied().unwrap_or(0.0),
+            self.half_cos.get(module).copied().unwrap_or(1.0),
+        );
+        if self.prismatic.get(module).copied().unwrap_or(false) {
+            let offset = axis.unit() * self.q.get(module);
+            return Pose::from_parts(Translation::from(offset), UnitQuaternion::identity());
+        }
+        let q = match axis {
+            Axis::X => Quaternion::new(c, s, 0.0, 0.0),
+            Axis::Y => Quaternion::new(c, 0.0, s, 0.0),
+            Axis::Z => Quaternion::new(c, 0.0, 0.0, s),
+        };
+        Pose::from_parts(Translation::identity(), UnitQuaternion::new_unchecked(q))
+    }
+}
+
+/// A link capsule in world coordinates, with its bounding sphere and where it
+/// sits: arm index and chain position within that arm.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PosedCapsule {
+    pub capsule: Capsule,
+    pub bound: Sphere,
+    pub arm: u8,
+    pub position: u8,
+}
+
+/// Everything forward kinematics computes for one model at one joint vector.
+#[derive(Clone, Debug, Default)]
+pub struct PosedRobot {
+    pub capsules: heapless::Vec<PosedCapsule, MAX_CAPSULES>,
+    /// The tool frame at the end of each arm.
+    pub tips: heapless::Vec<Pose, MAX_ARMS>,
+    /// The joint frame (after motion) of each chain position, and the world
+    /// direction of its joint axis.
+    pub joint_frames: heapless::Vec<(Pose, Vector), MAX_MODULES>,
+}
+
+/// Forward kinematics of `model` at `motions` into `out` (cleared first).
+/// Slots naming a module the robot does not have are skipped.
+pub fn pose_robot(robot: &Robot, model: &Model, motions: &JointMotions, out: &mut PosedRobot) {
+    out.capsules.clear();
+    out.tips.clear();
+    out.joint_frames.clear();
+    for (arm_index, arm) in robot.arms().iter().enumerate() {
+        let mut frame = arm.mount;
+        for (position, slot) in model.slots().iter().enumerate().take(arm.positions().end).skip(arm.positions().start) {
+            let Some(module) = robot.module(usize::from(slot.module)) else {
+                continue;
+            };
+            let joint_axis = frame.rotation * slot.axis.unit();
+            frame *= motions.motion(usize::from(slot.module), slot.axis);
+            let _ = out.joint_frames.push((frame, joint_axis));
+            let in_arm = (position - arm.positions().start) as u8;
+            for capsule in &module.link.capsules {
+                let capsule = capsule.transformed(&frame);
+                let posed = PosedCapsule {
+                    bound: capsule.bounding_sphere(),
+                    capsule,
+                    arm: arm_index as u8,
+                    position: in_arm,
+                };
+                let _ = out.capsules.push(posed);
+            }
+            frame *= module.link.to_next;
+        }
+        let _ = out.tips.push(frame);
+    }
+}

@@ -1,0 +1,133 @@
+use super::{JointKind, JointVector, Module};
+use crate::capacity::{MAX_ARMS, MAX_MODULES};
+use crate::geometry::Pose;
+
+/// A serial chain on the base: chain positions `first..first + len`, whose
+/// first joint frame sits at `mount` in the world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Arm {
+    pub mount: Pose,
+    pub first: u8,
+    pub len: u8,
+}
+
+impl Arm {
+    pub fn positions(&self) -> core::ops::Range<usize> {
+        usize::from(self.first)..usize::from(self.first) + usize::from(self.len)
+    }
+}
+
+/// Why a robot description was refused.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RobotError {
+    TooManyModules,
+    TooManyArms,
+    /// The arms must split the modules into consecutive, non-empty runs in
+    /// order, covering every module.
+    ArmsDoNotCoverModules,
+    /// A joint's limits are not finite with `lower < upper`, or its accuracy
+    /// or velocity is negative or not finite.
+    BadJoint { module: usize },
+}
+
+impl core::fmt::Display for RobotError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            RobotError::TooManyModules => write!(f, "more than {MAX_MODULES} modules"),
+            RobotError::TooManyArms => write!(f, "more than {MAX_ARMS} arms"),
+            RobotError::ArmsDoNotCoverModules => {
+                f.write_str("the arms must take the modules in order, each at least one, all of them")
+            }
+            RobotError::BadJoint { module } => write!(
+                f,
+                "module {module}: joint limits must be finite with lower < upper, accuracy and velocity finite and >= 0"
+            ),
+        }
+    }
+}
+
+/// The modules, the arms they form, and which self-collisions are checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Robot {
+    modules: heapless::Vec<Module, MAX_MODULES>,
+    arms: heapless::Vec<Arm, MAX_ARMS>,
+    neighbour_skip: u8,
+}
+
+impl Robot {
+    /// `neighbour_skip`: links of modules at most this many positions apart
+    /// on one arm are never checked against each other (1 skips adjacent
+    /// links only). Links on different arms are always checked.
+    pub fn new(modules: &[Module], arms: &[Arm], neighbour_skip: u8) -> Result<Robot, RobotError> {
+        let modules = heapless::Vec::from_slice(modules).map_err(|_| RobotError::TooManyModules)?;
+        let arms = heapless::Vec::from_slice(arms).map_err(|_| RobotError::TooManyArms)?;
+        let mut next = 0;
+        for arm in &arms {
+            if usize::from(arm.first) != next || arm.len == 0 {
+                return Err(RobotError::ArmsDoNotCoverModules);
+            }
+            next += usize::from(arm.len);
+        }
+        if next != modules.len() {
+            return Err(RobotError::ArmsDoNotCoverModules);
+        }
+        for (index, module) in modules.iter().enumerate() {
+            let j = &module.joint;
+            let ok = j.lower.is_finite()
+                && j.upper.is_finite()
+                && j.lower < j.upper
+                && j.accuracy.is_finite()
+                && j.accuracy >= 0.0
+                && j.max_velocity.is_finite()
+                && j.max_velocity >= 0.0;
+            if !ok {
+                return Err(RobotError::BadJoint { module: index });
+            }
+        }
+        Ok(Robot { modules, arms, neighbour_skip })
+    }
+
+    pub fn modules(&self) -> &[Module] {
+        &self.modules
+    }
+
+    pub fn module(&self, index: usize) -> Option<&Module> {
+        self.modules.get(index)
+    }
+
+    pub fn module_count(&self) -> usize {
+        self.modules.len()
+    }
+
+    pub fn arms(&self) -> &[Arm] {
+        &self.arms
+    }
+
+    pub fn neighbour_skip(&self) -> u8 {
+        self.neighbour_skip
+    }
+
+    /// `q` with every joint clamped into its limits (extra values dropped,
+    /// missing ones taken from the lower limit).
+    pub fn clamp(&self, q: &JointVector) -> JointVector {
+        let mut out = JointVector::zeros(self.modules.len()).unwrap_or(*q);
+        for (index, (value, module)) in out.as_mut_slice().iter_mut().zip(&self.modules).enumerate() {
+            *value = module.joint.clamp(if index < q.len() { q.get(index) } else { f32::NAN });
+        }
+        out
+    }
+
+    /// Whether `q` has one finite value per module, each within its limits.
+    pub fn within_limits(&self, q: &JointVector) -> bool {
+        q.len() == self.modules.len()
+            && q.as_slice()
+                .iter()
+                .zip(&self.modules)
+                .all(|(v, m)| v.is_finite() && *v >= m.joint.lower && *v <= m.joint.upper)
+    }
+
+    /// Whether every joint is revolute (test lengths are then in radians).
+    pub fn all_revolute(&self) -> bool {
+        self.modules.iter().all(|m| m.joint.kind == JointKind::Revolute)
+    }
+}

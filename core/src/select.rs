@@ -1,0 +1,191 @@
+//! Algorithm 1: propose α short motions, predict each candidate's collision
+//! probability over β joint-sensor samples, keep the motion whose
+//! predictions vary most among the γ fittest candidates.
+//!
+//! A prediction for one sample is "the straight joint-space path from `q0`
+//! to the sample touches something", checked at `path_checks` evenly spaced
+//! points, the end point first (`path_checks = 1` checks only the end point,
+//! as the paper does). Ties between proposals keep the earlier one.
+
+use crate::collision::model_collides;
+use crate::evolve::Population;
+use crate::kinematics::{JointMotions, JointVector, PosedRobot, Robot};
+use crate::random::{uniform, unit};
+use crate::world::World;
+use rand_core::Rng;
+
+/// Most joint-sensor samples per proposal (β).
+pub const MAX_SAMPLES: usize = 8;
+/// Most points checked along one sampled path.
+pub const MAX_PATH_CHECKS: usize = 8;
+
+/// The joint-sensor PDF about a commanded position: where the joint may
+/// really be when its encoder reads the command.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SensorPdf {
+    /// Uniform in `±Δq`.
+    Uniform,
+    /// Normal with σ = Δq/2, truncated at `±Δq`.
+    Gaussian,
+}
+
+impl SensorPdf {
+    /// One error for a joint of accuracy `accuracy`.
+    pub fn sample(self, accuracy: f32, rng: &mut dyn Rng) -> f32 {
+        match self {
+            SensorPdf::Uniform => uniform(rng, -accuracy, accuracy),
+            SensorPdf::Gaussian => {
+                // Box–Muller, redrawn beyond 2σ (bounded: 2σ holds 95 %).
+                for _ in 0..32 {
+                    let (u, v) = (unit(rng).max(f32::MIN_POSITIVE), unit(rng));
+                    let z = libm::sqrtf(-2.0 * libm::logf(u)) * libm::cosf(core::f32::consts::TAU * v);
+                    if libm::fabsf(z) <= 2.0 {
+                        return z * accuracy * 0.5;
+                    }
+                }
+                0.0
+            }
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SelectParams {
+    /// α: motions proposed. 1 makes every test a random motion.
+    pub proposals: usize,
+    /// β: joint-sensor samples per motion.
+    pub samples: usize,
+    /// γ: the fittest models whose disagreement is maximised.
+    pub judges: usize,
+    /// Joint-space length of a motion (rad, or m for prismatic joints).
+    pub step_size: f32,
+    pub sensor: SensorPdf,
+    pub path_checks: usize,
+}
+
+/// The chosen test: where to move and what each model predicts.
+#[derive(Clone, Debug)]
+pub struct Selection<const P: usize> {
+    pub target: JointVector,
+    /// `c_m`: per population slot, the fraction of samples predicting contact.
+    pub predicted: heapless::Vec<f32, P>,
+    /// Variance of `predicted` over the γ fittest.
+    pub variance: f32,
+}
+
+struct Proposal {
+    target: JointVector,
+    samples: heapless::Vec<JointVector, MAX_SAMPLES>,
+}
+
+impl Proposal {
+    fn draw(robot: &Robot, q0: &JointVector, params: &SelectParams, rng: &mut dyn Rng) -> Proposal {
+        let mut random = *q0;
+        for (value, module) in random.as_mut_slice().iter_mut().zip(robot.modules()) {
+            *value = uniform(rng, module.joint.lower, module.joint.upper);
+        }
+        let distance = q0.distance(&random);
+        let t = if distance > params.step_size { params.step_size / distance } else { 1.0 };
+        let target = robot.clamp(&q0.lerp(&random, t));
+        let mut samples = heapless::Vec::new();
+        for _ in 0..params.samples.clamp(1, MAX_SAMPLES) {
+            let mut sample = target;
+            for (value, module) in sample.as_mut_slice().iter_mut().zip(robot.modules()) {
+                *value = module.joint.clamp(*value + params.sensor.sample(module.joint.accuracy, rng));
+            }
+            let _ = samples.push(sample);
+        }
+        Proposal { target, samples }
+    }
+}
+
+/// The joint motions of every checked point of every sample of a proposal,
+/// computed once and shared by all models.
+struct CheckPoints {
+    motions: heapless::Vec<JointMotions, { MAX_SAMPLES * MAX_PATH_CHECKS }>,
+    per_sample: usize,
+}
+
+impl CheckPoints {
+    fn new(robot: &Robot, q0: &JointVector, proposal: &Proposal, path_checks: usize) -> Self {
+        let per_sample = path_checks.clamp(1, MAX_PATH_CHECKS);
+        let mut motions = heapless::Vec::new();
+        for sample in &proposal.samples {
+            // End point first: it is the likeliest to touch.
+            for k in (1..=per_sample).rev() {
+                let point = q0.lerp(sample, k as f32 / per_sample as f32);
+                let _ = motions.push(JointMotions::new(robot, &point));
+            }
+        }
+        CheckPoints { motions, per_sample }
+    }
+
+    /// `c_m` of one model: the fraction of samples whose path touches.
+    fn predict(&self, robot: &Robot, world: &World, model: &crate::kinematics::Model, scratch: &mut PosedRobot) -> f32 {
+        let samples = self.motions.len() / self.per_sample;
+        let hits = self
+            .motions
+            .chunks(self.per_sample)
+            .filter(|path| path.iter().any(|m| model_collides(robot, world, model, m, scratch)))
+            .count();
+        hits as f32 / samples.max(1) as f32
+    }
+}
+
+fn variance(values: impl Iterator<Item = f32> + Clone) -> f32 {
+    let (n, sum) = values.clone().fold((0u32, 0.0f32), |(n, s), v| (n + 1, s + v));
+    if n == 0 {
+        return 0.0;
+    }
+    let mean = sum / n as f32;
+    values.map(|v| (v - mean) * (v - mean)).sum::<f32>() / n as f32
+}
+
+/// Algorithm 1 over `population` from the configuration `q0`.
+pub fn select_test<const P: usize>(
+    robot: &Robot,
+    world: &World,
+    population: &Population<P>,
+    q0: &JointVector,
+    params: &SelectParams,
+    rng: &mut dyn Rng,
+    scratch: &mut PosedRobot,
+) -> Selection<P> {
+    let models = population.models();
+    let mut judges = [0u16; P];
+    let judge_count = population.fittest_k(params.judges.max(1), &mut judges);
+    let judges = judges.get(..judge_count).unwrap_or_default();
+
+    let mut predicted: heapless::Vec<f32, P> = models.iter().map(|_| f32::NAN).collect();
+    let mut best: Option<(Proposal, CheckPoints, f32)> = None;
+    let mut judged = [0.0f32; P];
+    for _ in 0..params.proposals.max(1) {
+        let proposal = Proposal::draw(robot, q0, params, rng);
+        let points = CheckPoints::new(robot, q0, &proposal, params.path_checks);
+        for (&slot, out) in judges.iter().zip(judged.iter_mut()) {
+            *out = models
+                .get(usize::from(slot))
+                .map_or(0.0, |model| points.predict(robot, world, model, scratch));
+        }
+        let spread = variance(judged.iter().take(judge_count).copied());
+        if best.as_ref().is_none_or(|(_, _, v)| spread > *v) {
+            for (&slot, &value) in judges.iter().zip(judged.iter()) {
+                if let Some(p) = predicted.get_mut(usize::from(slot)) {
+                    *p = value;
+                }
+            }
+            best = Some((proposal, points, spread));
+        }
+    }
+    let Some((proposal, points, spread)) = best else {
+        return Selection { target: *q0, predicted, variance: 0.0 };
+    };
+    // The other models only need predicting for the chosen motion.
+    let judge_set = |slot: usize| judges.iter().any(|&j| usize::from(j) == slot);
+    for (slot, (model, out)) in models.iter().zip(predicted.iter_mut()).enumerate() {
+        if !judge_set(slot) {
+            *out = points.predict(robot, world, model, scratch);
+        }
+    }
+    Selection { target: proposal.target, predicted, variance: spread }
+}

@@ -1,0 +1,119 @@
+use super::{ModelSpace, SpaceError};
+use crate::kinematics::{Axis, Model, Robot};
+use crate::random::{below, chance};
+use rand_core::Rng;
+
+/// Joint axes: every position not in `known` turns about X, Y or Z of its
+/// joint frame; modules stay in the built order. M = 3^(unknown). Mutation:
+/// each unknown axis becomes one of the other two with probability
+/// 1/(unknown).
+#[derive(Clone, Debug)]
+pub struct AxesSpace {
+    nominal: Model,
+    /// Bit `p` set: position `p`'s axis is known (its nominal axis).
+    known: u32,
+    unknown: usize,
+    size: u64,
+}
+
+impl AxesSpace {
+    /// `known`: chain positions whose axis is given (the paper: the first).
+    pub fn new(robot: &Robot, known: &[usize]) -> Result<Self, SpaceError> {
+        let nominal = Model::nominal(robot);
+        let mut mask = 0u32;
+        for &position in known {
+            if position >= nominal.len() {
+                return Err(SpaceError::UnknownPosition { position });
+            }
+            mask |= 1 << position;
+        }
+        let unknown = nominal.len() - mask.count_ones() as usize;
+        if unknown == 0 {
+            return Err(SpaceError::Empty);
+        }
+        let size = 3u64.checked_pow(unknown as u32).ok_or(SpaceError::TooLarge)?;
+        Ok(AxesSpace { nominal, known: mask, unknown, size })
+    }
+
+    fn is_known(&self, position: usize) -> bool {
+        self.known & (1 << position) != 0
+    }
+}
+
+impl ModelSpace for AxesSpace {
+    fn size(&self) -> u64 {
+        self.size
+    }
+
+    fn elements(&self) -> usize {
+        self.unknown
+    }
+
+    fn random(&self, rng: &mut dyn Rng) -> Model {
+        let mut model = self.nominal;
+        for (position, slot) in model.slots_mut().iter_mut().enumerate() {
+            if !self.is_known(position) {
+                slot.axis = Axis::from_index(below(rng, 3)).unwrap_or(Axis::Z);
+            }
+        }
+        model
+    }
+
+    fn mutate(&self, parent: &Model, rng: &mut dyn Rng) -> Model {
+        let mut child = *parent;
+        let p = 1.0 / self.unknown as f32;
+        for (position, slot) in child.slots_mut().iter_mut().enumerate() {
+            if !self.is_known(position) && chance(rng, p) {
+                let shift = 1 + below(rng, 2);
+                slot.axis = Axis::from_index((slot.axis.index() + shift) % 3).unwrap_or(Axis::Z);
+            }
+        }
+        child
+    }
+
+    /// Base 3, first unknown position most significant.
+    fn rank(&self, model: &Model) -> Option<u64> {
+        if model.len() != self.nominal.len() {
+            return None;
+        }
+        let mut rank = 0u64;
+        for (position, (slot, nominal)) in model.slots().iter().zip(self.nominal.slots()).enumerate() {
+            if slot.module != nominal.module {
+                return None;
+            }
+            if self.is_known(position) {
+                if slot.axis != nominal.axis {
+                    return None;
+                }
+            } else {
+                rank = rank * 3 + slot.axis.index() as u64;
+            }
+        }
+        Some(rank)
+    }
+
+    fn unrank(&self, rank: u64) -> Option<Model> {
+        if rank >= self.size {
+            return None;
+        }
+        let mut model = self.nominal;
+        let mut rest = rank;
+        for (position, slot) in model.slots_mut().iter_mut().enumerate().rev() {
+            if !self.is_known(position) {
+                slot.axis = Axis::from_index((rest % 3) as usize)?;
+                rest /= 3;
+            }
+        }
+        Some(model)
+    }
+
+    fn wrong_elements(&self, model: &Model, reference: &Model) -> usize {
+        let differing = model
+            .slots()
+            .iter()
+            .zip(reference.slots())
+            .filter(|(a, b)| a.axis != b.axis)
+            .count();
+        differing + model.len().abs_diff(reference.len())
+    }
+}

@@ -1,0 +1,66 @@
+//! Model spaces: which assemblies are candidates, how to draw and mutate one,
+//! and a compact integer rank that names each (for the model bank).
+//!
+//! [`OrderSpace`] permutes the modules of each arm; [`AxesSpace`] picks X, Y
+//! or Z for every joint axis not known in advance. Others (both at once,
+//! mounting flips) implement [`ModelSpace`] the same way.
+
+mod axes;
+mod order;
+
+pub use axes::AxesSpace;
+pub use order::OrderSpace;
+
+use crate::kinematics::Model;
+#[cfg(test)]
+use crate::kinematics::Axis;
+use rand_core::Rng;
+
+/// Why a model space could not be built for a robot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpaceError {
+    /// The number of models does not fit in a `u64` rank.
+    TooLarge,
+    /// A known axis names a position the robot does not have.
+    UnknownPosition { position: usize },
+    /// Every element is known: there is nothing to identify.
+    Empty,
+}
+
+impl core::fmt::Display for SpaceError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            SpaceError::TooLarge => f.write_str("the model space has more than 2^64 models"),
+            SpaceError::UnknownPosition { position } => write!(f, "chain position {position} does not exist"),
+            SpaceError::Empty => f.write_str("nothing is unknown: the model space has one model"),
+        }
+    }
+}
+
+/// A discrete set of candidate models.
+pub trait ModelSpace {
+    /// How many models there are: M.
+    fn size(&self) -> u64;
+
+    /// How many elements a model has that can be wrong (for `h_abs`).
+    fn elements(&self) -> usize;
+
+    /// A model drawn uniformly from the space.
+    fn random(&self, rng: &mut dyn Rng) -> Model;
+
+    /// A child of `parent` by the space's exchange operator. It may equal the
+    /// parent; the caller redraws.
+    fn mutate(&self, parent: &Model, rng: &mut dyn Rng) -> Model;
+
+    /// The rank of `model` in `0..size()`; `None` if it is not in the space.
+    fn rank(&self, model: &Model) -> Option<u64>;
+
+    /// The model of rank `rank`; `None` for `rank >= size()`.
+    fn unrank(&self, rank: u64) -> Option<Model>;
+
+    /// `h_abs`: how many elements of `model` differ from `reference`.
+    fn wrong_elements(&self, model: &Model, reference: &Model) -> usize;
+}
+
+#[cfg(test)]
+mod tests;

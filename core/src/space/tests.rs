@@ -1,0 +1,105 @@
+use super::*;
+use crate::testing;
+use rand_core::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+fn check_round_trips(space: &dyn ModelSpace, exhaustive: bool) {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
+    if exhaustive {
+        for rank in 0..space.size() {
+            let model = space.unrank(rank).unwrap();
+            assert_eq!(space.rank(&model), Some(rank));
+        }
+    }
+    for _ in 0..2000 {
+        let model = space.random(&mut rng);
+        let rank = space.rank(&model).unwrap();
+        assert!(rank < space.size());
+        assert_eq!(space.unrank(rank), Some(model));
+        let child = space.mutate(&model, &mut rng);
+        assert!(space.rank(&child).is_some(), "mutation left the space");
+    }
+    assert_eq!(space.unrank(space.size()), None);
+}
+
+#[test]
+fn order_space_of_two_arms_has_n_factorial_squared_models() {
+    let robot = testing::robot(2, 7);
+    let space = OrderSpace::new(&robot).unwrap();
+    assert_eq!(space.size(), 5040 * 5040);
+    assert_eq!(space.elements(), 14);
+    check_round_trips(&space, false);
+}
+
+#[test]
+fn order_rank_is_a_bijection_on_a_small_space() {
+    let space = OrderSpace::new(&testing::robot(2, 3)).unwrap();
+    assert_eq!(space.size(), 36);
+    check_round_trips(&space, true);
+}
+
+#[test]
+fn order_mutation_swaps_within_an_arm_about_once() {
+    let robot = testing::robot(2, 7);
+    let space = OrderSpace::new(&robot).unwrap();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+    let parent = Model::nominal(&robot);
+    let trials = 20_000;
+    let mut moved = 0;
+    for _ in 0..trials {
+        let child = space.mutate(&parent, &mut rng);
+        for (position, slot) in child.slots().iter().enumerate() {
+            // Modules never change arm.
+            assert_eq!(usize::from(slot.module) / 7, position / 7);
+        }
+        moved += space.wrong_elements(&child, &parent);
+    }
+    // Each of 14 positions starts a swap with p = 1/7 and a swap moves two
+    // modules (less when swaps undo each other): about 4 per child.
+    let mean = moved as f64 / trials as f64;
+    assert!((3.0..4.5).contains(&mean), "mean displaced modules {mean}");
+}
+
+#[test]
+fn axes_space_keeps_known_axes() {
+    let robot = testing::robot(2, 7);
+    let space = AxesSpace::new(&robot, &[0]).unwrap();
+    assert_eq!(space.size(), 3u64.pow(13));
+    check_round_trips(&space, false);
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+    let nominal = Model::nominal(&robot);
+    let mut changed = 0;
+    for _ in 0..10_000 {
+        let child = space.mutate(&nominal, &mut rng);
+        assert_eq!(child.slot(0), nominal.slot(0));
+        changed += space.wrong_elements(&child, &nominal);
+    }
+    // 13 unknown axes, each changed with p = 1/13: one per child on average.
+    assert!((0.9..1.1).contains(&(changed as f64 / 10_000.0)));
+}
+
+#[test]
+fn axes_rank_is_a_bijection_on_a_small_space() {
+    let space = AxesSpace::new(&testing::robot(1, 4), &[0]).unwrap();
+    assert_eq!(space.size(), 27);
+    check_round_trips(&space, true);
+}
+
+#[test]
+fn spaces_reject_models_outside_them() {
+    let robot = testing::robot(2, 3);
+    let order = OrderSpace::new(&robot).unwrap();
+    let axes = AxesSpace::new(&robot, &[0]).unwrap();
+    let mut swapped = Model::nominal(&robot);
+    swapped.slots_mut().swap(0, 1);
+    let mut across_arms = Model::nominal(&robot);
+    across_arms.slots_mut().swap(0, 3);
+    let mut turned = Model::nominal(&robot);
+    turned.slots_mut()[0].axis = Axis::X;
+    assert!(order.rank(&swapped).is_some());
+    assert_eq!(order.rank(&across_arms), None);
+    assert_eq!(order.rank(&turned), None);
+    assert_eq!(axes.rank(&swapped), None);
+    assert_eq!(axes.rank(&turned), None, "position 0 is known");
+    assert_eq!(AxesSpace::new(&robot, &[9]).err(), Some(SpaceError::UnknownPosition { position: 9 }));
+}
