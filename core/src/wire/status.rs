@@ -1,0 +1,186 @@
+//! The small enumerations and bit sets that frames carry: a module's kind,
+//! its node state and its fault bits.
+//!
+//! Each type converts from its wire byte with a check (an unknown value is an
+//! error, never a silent default) and back without one.
+
+/// The joint of a module, and so the unit of its positions.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum ModuleKind {
+    /// Rotates: positions in micro-radians, speeds in milli-radians per second.
+    Revolute = 0,
+    /// Slides: positions in micro-metres, speeds in milli-metres per second.
+    Prismatic = 1,
+}
+
+impl ModuleKind {
+    /// The kind with this wire byte, or `None`.
+    pub const fn from_raw(raw: u8) -> Option<ModuleKind> {
+        match raw {
+            0 => Some(ModuleKind::Revolute),
+            1 => Some(ModuleKind::Prismatic),
+            _ => None,
+        }
+    }
+
+    /// The wire byte.
+    pub const fn raw(self) -> u8 {
+        self as u8
+    }
+}
+
+/// What a module is doing, as its heartbeat reports it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum NodeState {
+    /// Starting up; ignores setpoints.
+    Booting = 0,
+    /// Ready, holding its position, no setpoint since boot or the last clear
+    /// fault; the watchdog is not armed.
+    Idle = 1,
+    /// Following setpoints; the watchdog is armed.
+    Tracking = 2,
+    /// Holding its position after the watchdog expired (latched until
+    /// clear fault).
+    Holding = 3,
+    /// Halted by a fault other than the emergency stop.
+    Fault = 4,
+    /// Halted by the emergency stop; stays so until clear fault.
+    Stopped = 5,
+}
+
+impl NodeState {
+    /// The state with this wire byte, or `None`.
+    pub const fn from_raw(raw: u8) -> Option<NodeState> {
+        match raw {
+            0 => Some(NodeState::Booting),
+            1 => Some(NodeState::Idle),
+            2 => Some(NodeState::Tracking),
+            3 => Some(NodeState::Holding),
+            4 => Some(NodeState::Fault),
+            5 => Some(NodeState::Stopped),
+            _ => None,
+        }
+    }
+
+    /// The wire byte.
+    pub const fn raw(self) -> u8 {
+        self as u8
+    }
+}
+
+/// A module's latched fault bits. All eight bits are assigned, so every
+/// byte is a valid value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct Faults(u8);
+
+impl Faults {
+    /// No fault.
+    pub const NONE: Faults = Faults(0);
+    /// No setpoint arrived within the watchdog timeout while tracking.
+    pub const WATCHDOG: Faults = Faults(1 << 0);
+    /// An emergency stop was received.
+    pub const EMERGENCY_STOP: Faults = Faults(1 << 1);
+    /// A setpoint's target lay outside the module's own travel.
+    pub const POSITION_LIMIT: Faults = Faults(1 << 2);
+    /// The joint could not follow its setpoints (stall, following error)
+    /// without a detected contact.
+    pub const FOLLOWING_ERROR: Faults = Faults(1 << 3);
+    /// The position encoder failed or disagrees with itself.
+    pub const ENCODER: Faults = Faults(1 << 4);
+    /// Motor or driver over temperature.
+    pub const OVER_TEMPERATURE: Faults = Faults(1 << 5);
+    /// Supply voltage out of range.
+    pub const SUPPLY: Faults = Faults(1 << 6);
+    /// Any other firmware fault.
+    pub const INTERNAL: Faults = Faults(1 << 7);
+
+    /// The set with these bits.
+    pub const fn from_bits(bits: u8) -> Faults {
+        Faults(bits)
+    }
+
+    /// The wire byte.
+    pub const fn bits(self) -> u8 {
+        self.0
+    }
+
+    /// Whether no bit is set.
+    pub const fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// Whether every bit of `other` is set in `self`.
+    pub const fn contains(self, other: Faults) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    /// The bits of both.
+    #[must_use]
+    pub const fn union(self, other: Faults) -> Faults {
+        Faults(self.0 | other.0)
+    }
+
+    /// The bits of `self` that are not in `other`.
+    #[must_use]
+    pub const fn difference(self, other: Faults) -> Faults {
+        Faults(self.0 & !other.0)
+    }
+}
+
+impl core::ops::BitOr for Faults {
+    type Output = Faults;
+    fn bitor(self, rhs: Faults) -> Faults {
+        self.union(rhs)
+    }
+}
+
+impl core::ops::BitOrAssign for Faults {
+    fn bitor_assign(&mut self, rhs: Faults) {
+        *self = self.union(rhs);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn enums_round_trip_and_reject_unknown() {
+        for raw in 0..=255u8 {
+            match ModuleKind::from_raw(raw) {
+                Some(k) => assert_eq!(k.raw(), raw),
+                None => assert!(raw > 1),
+            }
+            match NodeState::from_raw(raw) {
+                Some(s) => assert_eq!(s.raw(), raw),
+                None => assert!(raw > 5),
+            }
+            assert_eq!(Faults::from_bits(raw).bits(), raw);
+        }
+    }
+
+    #[test]
+    fn fault_set_operations() {
+        let f = Faults::WATCHDOG | Faults::ENCODER;
+        assert!(f.contains(Faults::WATCHDOG));
+        assert!(!f.contains(Faults::EMERGENCY_STOP));
+        assert!(!f.is_empty());
+        assert_eq!(f.difference(Faults::WATCHDOG), Faults::ENCODER);
+        assert!(Faults::NONE.is_empty());
+        let all = [
+            Faults::WATCHDOG,
+            Faults::EMERGENCY_STOP,
+            Faults::POSITION_LIMIT,
+            Faults::FOLLOWING_ERROR,
+            Faults::ENCODER,
+            Faults::OVER_TEMPERATURE,
+            Faults::SUPPLY,
+            Faults::INTERNAL,
+        ]
+        .into_iter()
+        .fold(Faults::NONE, Faults::union);
+        assert_eq!(all.bits(), 0xff);
+    }
+}
