@@ -1,1 +1,8 @@
-//! bodyschema host library.
+//! bodyschema host: configuration, in-process simulation, reports, and the
+//! drivers of the command-line tool. The algorithm itself lives in
+//! `bodyschema-core`; everything here feeds it.
+
+pub mod cli;
+pub mod config;
+pub mod simulate;
+pub mod space;

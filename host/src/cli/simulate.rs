@@ -1,0 +1,79 @@
+use super::{CliError, progress_bar, thread_pool};
+use crate::config::Problem;
+use crate::simulate::{Summary, run_trials};
+use bodyschema_core::identify::StopRule;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// Problem file, or `embedded:NAME` for a shipped config.
+    #[arg(long, default_value = "embedded:baxter-order.toml")]
+    config: String,
+    /// Trials to run [default: the config's].
+    #[arg(long)]
+    trials: Option<usize>,
+    /// Seed of the run [default: the config's].
+    #[arg(long)]
+    seed: Option<u64>,
+    /// μ + λ; the tournament size and γ follow unless the config sets them.
+    #[arg(long)]
+    population: Option<usize>,
+    /// α: proposals per test (1 = random motions).
+    #[arg(long)]
+    alpha: Option<usize>,
+    /// Worker threads (0 = one per core).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// Write the summary as JSON here.
+    #[arg(long)]
+    json: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> Result<(), CliError> {
+    let mut problem = Problem::load(&args.config)?;
+    if let Some(population) = args.population {
+        problem.algorithm.population = population;
+    }
+    if let Some(alpha) = args.alpha {
+        problem.algorithm.alpha = alpha;
+    }
+    let params = problem
+        .params(StopRule::Truth)
+        .map_err(|(key, message)| format!("{} (with the command-line overrides): key `{key}`: {message}", problem.source))?;
+    let trials = args.trials.unwrap_or(problem.simulation.trials);
+    let seed = args.seed.unwrap_or(problem.simulation.seed);
+
+    let bar = progress_bar(trials as u64, &problem.name());
+    let started = Instant::now();
+    let results = thread_pool(args.threads)?.install(|| run_trials(&problem, &params, seed, trials, &|_| bar.inc(1)))?;
+    bar.finish_and_clear();
+    let summary = Summary::new(&problem, &params, seed, &results, started.elapsed().as_secs_f64());
+
+    println!(
+        "{}: {} space, M = {}, μ+λ = {}, α = {}, {} trials, seed {}",
+        summary.config, summary.space, summary.model_space_size, summary.population, summary.alpha, trials, seed
+    );
+    println!("| space | μ+λ | α | success % | h_abs(φ_g) | cand. models | cand. model rate % | tests performed | total test length [rad] |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    println!("{}", summary.table_row());
+    println!(
+        "test length per test {:.2} rad, collisions {:.1} % of tests, iterations {:.1}",
+        summary.test_length_per_test,
+        summary.collision_rate * 100.0,
+        summary.iterations
+    );
+    println!(
+        "confident stop rule: fired in {} of {} trials, on the truth in {} ({} fired on a wrong model)",
+        summary.confident_fired,
+        trials,
+        summary.confident_agreed,
+        summary.confident_fired - summary.confident_agreed
+    );
+    println!("wall time {:.1} s", summary.wall_s);
+    if let Some(path) = &args.json {
+        std::fs::write(path, serde_json::to_string_pretty(&summary.to_json())? + "\n")
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    Ok(())
+}

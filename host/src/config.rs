@@ -1,0 +1,625 @@
+//! Configuration files: TOML into core types.
+//!
+//! A problem file (`configs/baxter-order.toml`) names a robot file (robot
+//! and world, `configs/baxter.toml`) and holds the algorithm and simulation
+//! parameters. Unknown keys are errors. Every error names the file, the key
+//! and what was expected, with the line where the parser knows it.
+//!
+//! The configs of `configs/` are also compiled in, so the binary runs
+//! without them on disk (`embedded:baxter-order.toml`).
+
+use crate::space::AnySpace;
+use bodyschema_core::geometry::{Capsule, Cuboid, HalfSpace, Point, Pose, Sphere, Vector};
+use bodyschema_core::identify::{Params, StopRule};
+use bodyschema_core::evolve::EvolutionParams;
+use bodyschema_core::kinematics::{Arm, Axis, Joint, JointKind, JointVector, Link, Module, Robot};
+use bodyschema_core::select::{SelectParams, SensorPdf};
+use bodyschema_core::space::{AxesSpace, OrderSpace};
+use bodyschema_core::world::{Shape, World};
+use nalgebra::{Translation3, UnitQuaternion};
+use serde::Deserialize;
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// The configs shipped in `configs/`, by file name.
+pub const EMBEDDED: &[(&str, &str)] = &[
+    ("baxter.toml", include_str!("../../configs/baxter.toml")),
+    ("baxter-order.toml", include_str!("../../configs/baxter-order.toml")),
+    ("baxter-axes.toml", include_str!("../../configs/baxter-axes.toml")),
+    ("arm4.toml", include_str!("../../configs/arm4.toml")),
+    ("arm4-order.toml", include_str!("../../configs/arm4-order.toml")),
+];
+
+/// The prefix that selects an embedded config instead of a file.
+pub const EMBEDDED_PREFIX: &str = "embedded:";
+
+/// A config that could not be used: where, which key, what was wrong.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConfigError {
+    pub file: String,
+    pub line: Option<usize>,
+    /// Dotted path of the key (`algorithm.alpha`), empty for the whole file.
+    pub key: String,
+    pub message: String,
+}
+
+impl fmt::Display for ConfigError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some(line) = self.line {
+            write!(f, ":{line}")?;
+        }
+        if !self.key.is_empty() {
+            write!(f, ": key `{}`", self.key)?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+impl std::error::Error for ConfigError {}
+
+/// Where a config's text came from.
+#[derive(Debug, Clone, PartialEq)]
+enum Source {
+    File(PathBuf),
+    Embedded(&'static str),
+}
+
+impl Source {
+    fn parse(spec: &str) -> Source {
+        match spec.strip_prefix(EMBEDDED_PREFIX) {
+            Some(name) => match EMBEDDED.iter().find(|(n, _)| *n == name) {
+                Some((n, _)) => Source::Embedded(n),
+                None => Source::File(PathBuf::from(spec)),
+            },
+            None => Source::File(PathBuf::from(spec)),
+        }
+    }
+
+    fn name(&self) -> String {
+        match self {
+            Source::File(path) => path.display().to_string(),
+            Source::Embedded(name) => format!("{EMBEDDED_PREFIX}{name}"),
+        }
+    }
+
+    fn read(&self) -> Result<String, ConfigError> {
+        match self {
+            Source::File(path) => std::fs::read_to_string(path).map_err(|e| ConfigError {
+                file: self.name(),
+                line: None,
+                key: String::new(),
+                message: format!("cannot read the file: {e}"),
+            }),
+            Source::Embedded(name) => Ok(EMBEDDED
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, text)| text.to_string())
+                .unwrap_or_default()),
+        }
+    }
+
+    /// A file named in this one, relative to it.
+    fn sibling(&self, name: &str) -> Source {
+        match self {
+            Source::File(path) => Source::File(path.parent().unwrap_or(Path::new(".")).join(name)),
+            Source::Embedded(_) => Source::parse(&format!("{EMBEDDED_PREFIX}{name}")),
+        }
+    }
+}
+
+fn parse_toml<T: for<'de> Deserialize<'de>>(source: &Source) -> Result<T, ConfigError> {
+    let text = source.read()?;
+    let line_of = |offset: usize| text.get(..offset).map(|t| t.matches('\n').count() + 1);
+    let deserializer = toml::de::Deserializer::parse(&text).map_err(|e| ConfigError {
+        file: source.name(),
+        line: e.span().and_then(|s| line_of(s.start)),
+        key: String::new(),
+        message: e.message().to_string(),
+    })?;
+    serde_path_to_error::deserialize(deserializer).map_err(|e| {
+        let key = e.path().to_string();
+        let inner = e.into_inner();
+        ConfigError {
+            file: source.name(),
+            line: inner.span().and_then(|s| line_of(s.start)),
+            key: if key == "." { String::new() } else { key },
+            message: inner.message().to_string(),
+        }
+    })
+}
+
+// ---------------------------------------------------------------- files
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct ProblemFile {
+    /// The robot-and-world file, relative to this one.
+    robot: String,
+    problem: ProblemSection,
+    algorithm: AlgorithmSection,
+    #[serde(default)]
+    simulation: SimulationSection,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct ProblemSection {
+    space: SpaceName,
+    /// Axes only: chain positions whose axis is known.
+    #[serde(default)]
+    known_axes: Option<Vec<usize>>,
+}
+
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum SpaceName {
+    Order,
+    Axes,
+}
+
+/// The method's parameters (Table I and Algorithm 1).
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AlgorithmSection {
+    /// μ + λ.
+    pub population: usize,
+    /// λ/μ.
+    pub children_per_parent: usize,
+    /// Deterministic tournament size; omitted: μ + λ (Table I).
+    #[serde(default)]
+    pub tournament: Option<usize>,
+    pub tests_per_iteration: u32,
+    pub max_iterations: u32,
+    /// α.
+    pub alpha: usize,
+    /// β.
+    pub beta: usize,
+    /// γ; omitted: (μ + λ)/3 (Table I).
+    #[serde(default)]
+    pub gamma: Option<usize>,
+    pub step_size: f32,
+    #[serde(default = "default_sensor_pdf")]
+    pub sensor_pdf: SensorPdfName,
+    #[serde(default = "default_path_checks")]
+    pub path_checks: usize,
+    pub seed_probability: f32,
+    #[serde(default = "default_max_redraws")]
+    pub max_redraws: u32,
+    /// Tests the confident stop rule needs; omitted: 3 iterations' worth.
+    #[serde(default)]
+    pub confirm_tests: Option<u32>,
+}
+
+fn default_sensor_pdf() -> SensorPdfName {
+    SensorPdfName::Uniform
+}
+fn default_path_checks() -> usize {
+    1
+}
+fn default_max_redraws() -> u32 {
+    1000
+}
+
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum SensorPdfName {
+    Uniform,
+    Gaussian,
+}
+
+/// How simulated trials are run.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSection {
+    #[serde(default = "default_trials")]
+    pub trials: usize,
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Largest joint change between two contact checks of the true robot.
+    #[serde(default = "default_increment")]
+    pub plant_increment: f32,
+}
+
+fn default_trials() -> usize {
+    100
+}
+fn default_seed() -> u64 {
+    1
+}
+fn default_increment() -> f32 {
+    0.01
+}
+
+impl Default for SimulationSection {
+    fn default() -> Self {
+        SimulationSection { trials: default_trials(), seed: default_seed(), plant_increment: default_increment() }
+    }
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct RobotFile {
+    neighbour_skip: u8,
+    start: Vec<f32>,
+    #[serde(default)]
+    defaults: Defaults,
+    arm: Vec<ArmEntry>,
+    #[serde(default)]
+    obstacle: Vec<ObstacleEntry>,
+}
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+struct Defaults {
+    accuracy: Option<f32>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct ArmEntry {
+    name: String,
+    mount: PoseEntry,
+    module: Vec<ModuleEntry>,
+}
+
+#[derive(Deserialize, Debug, Clone, Copy)]
+#[serde(deny_unknown_fields)]
+struct PoseEntry {
+    xyz: [f32; 3],
+    /// Roll, pitch, yaw (URDF: fixed axes x, y, z).
+    #[serde(default)]
+    rpy: [f32; 3],
+}
+
+impl PoseEntry {
+    fn pose(&self) -> Pose {
+        let [x, y, z] = self.xyz;
+        let [r, p, w] = self.rpy;
+        Pose::from_parts(Translation3::new(x, y, z), UnitQuaternion::from_euler_angles(r, p, w))
+    }
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct ModuleEntry {
+    name: String,
+    joint: JointEntry,
+    next: PoseEntry,
+    capsules: Vec<CapsuleEntry>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct JointEntry {
+    kind: KindName,
+    axis: AxisName,
+    lower: f32,
+    upper: f32,
+    velocity: f32,
+    #[serde(default)]
+    accuracy: Option<f32>,
+}
+
+#[derive(Deserialize, Debug, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum KindName {
+    Revolute,
+    Prismatic,
+}
+
+#[derive(Deserialize, Debug, Clone, Copy)]
+#[serde(rename_all = "lowercase")]
+enum AxisName {
+    X,
+    Y,
+    Z,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct CapsuleEntry {
+    a: [f32; 3],
+    b: [f32; 3],
+    radius: f32,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct ObstacleEntry {
+    name: String,
+    #[serde(rename = "box")]
+    cuboid: Option<BoxEntry>,
+    sphere: Option<SphereEntry>,
+    half_space: Option<HalfSpaceEntry>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct BoxEntry {
+    min: [f32; 3],
+    max: [f32; 3],
+    /// Rotation about the box centre; omitted: axis-aligned.
+    #[serde(default)]
+    rpy: [f32; 3],
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct SphereEntry {
+    center: [f32; 3],
+    radius: f32,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct HalfSpaceEntry {
+    /// Points out of the solid, into free space.
+    normal: [f32; 3],
+    offset: f32,
+}
+
+// ---------------------------------------------------------------- result
+
+/// The robot, its world and the names of their parts.
+#[derive(Debug, Clone)]
+pub struct RobotSetup {
+    pub robot: Robot,
+    pub world: World,
+    pub start: JointVector,
+    pub module_names: Vec<String>,
+    pub arm_names: Vec<String>,
+    pub obstacle_names: Vec<String>,
+}
+
+/// Everything a run needs, from one problem file.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    /// The problem file, as given.
+    pub source: String,
+    pub setup: RobotSetup,
+    pub space_name: SpaceName,
+    pub space: AnySpace,
+    pub algorithm: AlgorithmSection,
+    pub simulation: SimulationSection,
+}
+
+impl Problem {
+    /// Loads `spec`: a path, or `embedded:NAME` for a shipped config.
+    pub fn load(spec: &str) -> Result<Problem, ConfigError> {
+        let source = Source::parse(spec);
+        let file: ProblemFile = parse_toml(&source)?;
+        let robot_source = source.sibling(&file.robot);
+        let setup = load_robot(&robot_source)?;
+        let error = |key: &str, message: String| ConfigError { file: source.name(), line: None, key: key.into(), message };
+        let space = match file.problem.space {
+            SpaceName::Order => {
+                if file.problem.known_axes.is_some() {
+                    return Err(error("problem.known_axes", "only the axes space has known axes".into()));
+                }
+                OrderSpace::new(&setup.robot).map(AnySpace::Order)
+            }
+            SpaceName::Axes => {
+                let known = file.problem.known_axes.clone().unwrap_or_else(|| vec![0]);
+                AxesSpace::new(&setup.robot, &known).map(AnySpace::Axes)
+            }
+        }
+        .map_err(|e| error("problem.space", e.to_string()))?;
+        let problem = Problem {
+            source: source.name(),
+            setup,
+            space_name: file.problem.space,
+            space,
+            algorithm: file.algorithm,
+            simulation: file.simulation,
+        };
+        problem.params(StopRule::Truth).map_err(|(key, message)| error(key, message))?;
+        if !(problem.simulation.plant_increment.is_finite() && problem.simulation.plant_increment > 0.0) {
+            return Err(error("simulation.plant_increment", "expected a positive number".into()));
+        }
+        Ok(problem)
+    }
+
+    /// The core parameters, with Table I's derived values for what the file
+    /// omits. On error: the offending key and what was expected.
+    pub fn params(&self, stop_rule: StopRule) -> Result<Params, (&'static str, String)> {
+        let a = &self.algorithm;
+        let per_family = a.children_per_parent + 1;
+        if a.population == 0 || a.population % per_family != 0 {
+            return Err((
+                "algorithm.population",
+                format!("expected a positive multiple of {per_family} (1 + children_per_parent), found {}", a.population),
+            ));
+        }
+        let gamma = a.gamma.unwrap_or((a.population / 3).max(1));
+        if gamma == 0 || gamma > a.population {
+            return Err(("algorithm.gamma", format!("expected 1..={} (the population), found {gamma}", a.population)));
+        }
+        if a.alpha == 0 {
+            return Err(("algorithm.alpha", "expected at least 1".into()));
+        }
+        if !(1..=bodyschema_core::select::MAX_SAMPLES).contains(&a.beta) {
+            return Err(("algorithm.beta", format!("expected 1..={}", bodyschema_core::select::MAX_SAMPLES)));
+        }
+        if !(1..=bodyschema_core::select::MAX_PATH_CHECKS).contains(&a.path_checks) {
+            return Err(("algorithm.path_checks", format!("expected 1..={}", bodyschema_core::select::MAX_PATH_CHECKS)));
+        }
+        if !(a.step_size.is_finite() && a.step_size > 0.0) {
+            return Err(("algorithm.step_size", "expected a positive number".into()));
+        }
+        if !(0.0..=1.0).contains(&a.seed_probability) {
+            return Err(("algorithm.seed_probability", "expected a probability in [0, 1]".into()));
+        }
+        if a.tests_per_iteration == 0 || a.max_iterations == 0 {
+            return Err(("algorithm.tests_per_iteration", "tests_per_iteration and max_iterations must be at least 1".into()));
+        }
+        if a.tournament == Some(0) || a.max_redraws == 0 {
+            return Err(("algorithm.tournament", "tournament and max_redraws must be at least 1".into()));
+        }
+        Ok(Params {
+            population: a.population,
+            evolution: EvolutionParams {
+                children_per_parent: a.children_per_parent,
+                tournament: a.tournament.unwrap_or(a.population),
+                seed_probability: a.seed_probability,
+                max_redraws: a.max_redraws,
+            },
+            selection: SelectParams {
+                proposals: a.alpha,
+                samples: a.beta,
+                judges: gamma,
+                step_size: a.step_size,
+                sensor: self.sensor_pdf(),
+                path_checks: a.path_checks,
+            },
+            tests_per_iteration: a.tests_per_iteration,
+            max_iterations: a.max_iterations,
+            confirm_tests: a.confirm_tests.unwrap_or(3 * a.tests_per_iteration),
+            stop_rule,
+        })
+    }
+
+    pub fn sensor_pdf(&self) -> SensorPdf {
+        match self.algorithm.sensor_pdf {
+            SensorPdfName::Uniform => SensorPdf::Uniform,
+            SensorPdfName::Gaussian => SensorPdf::Gaussian,
+        }
+    }
+
+    /// A short name: the problem file's stem.
+    pub fn name(&self) -> String {
+        let base = self.source.rsplit(['/', ':']).next().unwrap_or(&self.source);
+        base.trim_end_matches(".toml").to_string()
+    }
+}
+
+fn vector(v: [f32; 3]) -> Vector {
+    Vector::new(v[0], v[1], v[2])
+}
+
+fn point(v: [f32; 3]) -> Point {
+    Point::new(v[0], v[1], v[2])
+}
+
+/// Loads a robot-and-world file.
+pub fn load_robot_file(spec: &str) -> Result<RobotSetup, ConfigError> {
+    load_robot(&Source::parse(spec))
+}
+
+fn load_robot(source: &Source) -> Result<RobotSetup, ConfigError> {
+    let file: RobotFile = parse_toml(source)?;
+    let error = |key: String, message: String| ConfigError { file: source.name(), line: None, key, message };
+    let mut modules = Vec::new();
+    let mut module_names = Vec::new();
+    let mut arms = Vec::new();
+    for (a, arm) in file.arm.iter().enumerate() {
+        let first = modules.len();
+        for (m, entry) in arm.module.iter().enumerate() {
+            let key = |field: &str| format!("arm[{a}].module[{m}].{field}");
+            let j = &entry.joint;
+            let accuracy = j.accuracy.or(file.defaults.accuracy).ok_or_else(|| {
+                error(key("joint.accuracy"), "expected an encoder accuracy here or in [defaults]".into())
+            })?;
+            let capsules = entry
+                .capsules
+                .iter()
+                .map(|c| Capsule::new(point(c.a), point(c.b), c.radius))
+                .collect::<Vec<_>>();
+            if capsules.iter().any(|c| !(c.radius.is_finite() && c.radius >= 0.0)) {
+                return Err(error(key("capsules"), "expected radii >= 0".into()));
+            }
+            let capsules = heapless::Vec::from_slice(&capsules).map_err(|_| {
+                error(key("capsules"), format!("at most {} capsules per module", bodyschema_core::capacity::MAX_LINK_CAPSULES))
+            })?;
+            modules.push(Module {
+                joint: Joint {
+                    kind: match j.kind {
+                        KindName::Revolute => JointKind::Revolute,
+                        KindName::Prismatic => JointKind::Prismatic,
+                    },
+                    axis: match j.axis {
+                        AxisName::X => Axis::X,
+                        AxisName::Y => Axis::Y,
+                        AxisName::Z => Axis::Z,
+                    },
+                    lower: j.lower,
+                    upper: j.upper,
+                    max_velocity: j.velocity,
+                    accuracy,
+                },
+                link: Link { to_next: entry.next.pose(), capsules },
+            });
+            module_names.push(entry.name.clone());
+        }
+        let len = modules.len() - first;
+        arms.push(Arm { mount: arm.mount.pose(), first: first as u8, len: len.min(255) as u8 });
+    }
+    let robot = Robot::new(&modules, &arms, file.neighbour_skip).map_err(|e| {
+        let key = match e {
+            bodyschema_core::kinematics::RobotError::BadJoint { module } => {
+                let (a, m) = locate(&file.arm, module);
+                format!("arm[{a}].module[{m}].joint")
+            }
+            _ => "arm".into(),
+        };
+        error(key, e.to_string())
+    })?;
+    let start = JointVector::from_slice(&file.start)
+        .filter(|s| s.len() == robot.module_count())
+        .ok_or_else(|| error("start".into(), format!("expected {} values, one per module", robot.module_count())))?;
+    if !robot.within_limits(&start) {
+        return Err(error("start".into(), "expected every value within its joint's limits".into()));
+    }
+    let mut shapes = Vec::new();
+    let mut obstacle_names = Vec::new();
+    for (i, o) in file.obstacle.iter().enumerate() {
+        let key = format!("obstacle[{i}]");
+        let shape = match (&o.cuboid, &o.sphere, &o.half_space) {
+            (Some(b), None, None) => {
+                let (lo, hi) = (vector(b.min), vector(b.max));
+                if (0..3).any(|k| lo[k] > hi[k]) {
+                    return Err(error(key + ".box", "expected min <= max on every axis".into()));
+                }
+                let center = (lo + hi) * 0.5;
+                let [r, p, y] = b.rpy;
+                let pose = Pose::from_parts(Translation3::from(center), UnitQuaternion::from_euler_angles(r, p, y));
+                Shape::Cuboid(Cuboid::new(pose, (hi - lo) * 0.5))
+            }
+            (None, Some(s), None) => {
+                if !(s.radius.is_finite() && s.radius >= 0.0) {
+                    return Err(error(key + ".sphere.radius", "expected a radius >= 0".into()));
+                }
+                Shape::Sphere(Sphere::new(point(s.center), s.radius))
+            }
+            (None, None, Some(h)) => Shape::HalfSpace(
+                HalfSpace::new(vector(h.normal), h.offset)
+                    .ok_or_else(|| error(key.clone() + ".half_space.normal", "expected a non-zero normal".into()))?,
+            ),
+            _ => return Err(error(key, "expected exactly one of `box`, `sphere`, `half_space`".into())),
+        };
+        shapes.push(shape);
+        obstacle_names.push(o.name.clone());
+    }
+    let world = World::new(&shapes).ok_or_else(|| {
+        error("obstacle".into(), format!("at most {} obstacles", bodyschema_core::capacity::MAX_OBSTACLES))
+    })?;
+    Ok(RobotSetup {
+        robot,
+        world,
+        start,
+        module_names,
+        arm_names: file.arm.iter().map(|a| a.name.clone()).collect(),
+        obstacle_names,
+    })
+}
+
+/// (arm, module-in-arm) of a module index.
+fn locate(arms: &[ArmEntry], mut module: usize) -> (usize, usize) {
+    for (a, arm) in arms.iter().enumerate() {
+        if module < arm.module.len() {
+            return (a, module);
+        }
+        module -= arm.module.len();
+    }
+    (arms.len(), module)
+}

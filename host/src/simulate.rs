@@ -1,0 +1,322 @@
+//! In-process trials: the identifier against the simulated true robot
+//! (the core's plant), many trials in parallel, deterministic per seed.
+
+use crate::config::Problem;
+use crate::space::AnySpace;
+use bodyschema_core::identify::{Action, Identifier, Outcome, Params};
+use bodyschema_core::kinematics::Model;
+use bodyschema_core::plant::{Plant, draw_truth};
+use bodyschema_core::space::ModelSpace;
+use rand_core::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use rayon::prelude::*;
+use std::fmt;
+
+/// Largest μ + λ the host accepts.
+pub const POPULATION_CAPACITY: usize = 256;
+/// Most models one run may examine.
+pub const BANK_CAPACITY: usize = 16384;
+
+/// The identifier every host driver runs.
+pub type HostIdentifier = Identifier<AnySpace, POPULATION_CAPACITY, BANK_CAPACITY>;
+
+/// Draws of a true model allowed before giving up on a start in collision.
+const TRUTH_ATTEMPTS: u32 = 100_000;
+
+#[derive(Debug, Clone, PartialEq)]
+pub enum TrialError {
+    /// No true model is free at the start configuration.
+    NoFreeTruth,
+    Identifier(bodyschema_core::identify::Error),
+    Plant(bodyschema_core::plant::PlantError),
+}
+
+impl fmt::Display for TrialError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TrialError::NoFreeTruth => {
+                write!(f, "no true model drawn in {TRUTH_ATTEMPTS} attempts is free at the start configuration")
+            }
+            TrialError::Identifier(e) => write!(f, "identifier: {e}"),
+            TrialError::Plant(e) => write!(f, "plant: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for TrialError {}
+
+/// The seeds of one trial, derived from the run's seed and the trial index
+/// (SplitMix64), so that a trial's result does not depend on thread count.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TrialSeeds {
+    pub truth: u64,
+    pub identifier: u64,
+    pub plant: u64,
+}
+
+fn splitmix64(state: &mut u64) -> u64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+impl TrialSeeds {
+    pub fn new(seed: u64, trial: usize) -> TrialSeeds {
+        let mut state = seed ^ (trial as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
+        TrialSeeds { truth: splitmix64(&mut state), identifier: splitmix64(&mut state), plant: splitmix64(&mut state) }
+    }
+}
+
+/// The hidden true model of a trial.
+pub fn trial_truth(problem: &Problem, seed: u64) -> Result<Model, TrialError> {
+    let setup = &problem.setup;
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    draw_truth(&problem.space, &setup.robot, &setup.world, &setup.start, &mut rng, TRUTH_ATTEMPTS)
+        .ok_or(TrialError::NoFreeTruth)
+}
+
+/// One finished trial.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialResult {
+    pub trial: usize,
+    pub truth: Model,
+    pub outcome: Outcome,
+    /// h_abs(φ_g).
+    pub wrong_elements: usize,
+    /// Joint-space distance travelled by the robot over the trial.
+    pub test_length: f64,
+    /// h_abs of the fittest model at the end of each iteration.
+    pub fittest_wrong_by_iteration: Vec<usize>,
+}
+
+impl TrialResult {
+    pub fn success(&self) -> bool {
+        self.wrong_elements == 0
+    }
+
+    /// Whether the confident stop rule fired, and if so whether on the truth.
+    pub fn confident_verdict(&self) -> Option<bool> {
+        self.outcome.confident.map(|(_, model)| model == self.truth)
+    }
+}
+
+/// Runs trial `trial` of a run seeded with `seed`.
+pub fn run_trial(problem: &Problem, params: &Params, seed: u64, trial: usize) -> Result<TrialResult, TrialError> {
+    let seeds = TrialSeeds::new(seed, trial);
+    let truth = trial_truth(problem, seeds.truth)?;
+    let setup = &problem.setup;
+    let mut plant = Plant::new(
+        setup.robot.clone(),
+        setup.world.clone(),
+        truth,
+        setup.start,
+        problem.simulation.plant_increment,
+        problem.sensor_pdf(),
+        seeds.plant,
+    )
+    .map_err(TrialError::Plant)?;
+    let mut identifier: Box<HostIdentifier> = Box::new(
+        Identifier::new(
+            setup.robot.clone(),
+            setup.world.clone(),
+            problem.space.clone(),
+            *params,
+            setup.start,
+            seeds.identifier,
+            Some(truth),
+        )
+        .map_err(TrialError::Identifier)?,
+    );
+    let mut test_length = 0.0f64;
+    let mut by_iteration = Vec::new();
+    let outcome = loop {
+        match identifier.next_action() {
+            Action::Finished(outcome) => break outcome,
+            Action::MoveTo(target) => {
+                let moved = plant.execute(&target);
+                test_length += f64::from(moved.travelled);
+                if let Some(end) = identifier.observe(moved.collided, &moved.reading).map_err(TrialError::Identifier)? {
+                    by_iteration.push(problem.space.wrong_elements(&end.fittest, &truth));
+                }
+            }
+        }
+    };
+    Ok(TrialResult {
+        trial,
+        truth,
+        wrong_elements: problem.space.wrong_elements(&outcome.fittest, &truth),
+        outcome,
+        test_length,
+        fittest_wrong_by_iteration: by_iteration,
+    })
+}
+
+/// Runs `trials` trials on the current rayon pool; `progress` is called
+/// once per finished trial. Results are in trial order.
+pub fn run_trials(
+    problem: &Problem,
+    params: &Params,
+    seed: u64,
+    trials: usize,
+    progress: &(dyn Fn(&TrialResult) + Sync),
+) -> Result<Vec<TrialResult>, TrialError> {
+    (0..trials)
+        .into_par_iter()
+        .map(|trial| {
+            let result = run_trial(problem, params, seed, trial)?;
+            progress(&result);
+            Ok(result)
+        })
+        .collect()
+}
+
+/// Mean and sample standard deviation.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Stat {
+    pub mean: f64,
+    pub std: f64,
+}
+
+impl Stat {
+    pub fn of(values: impl IntoIterator<Item = f64>) -> Stat {
+        let values: Vec<f64> = values.into_iter().collect();
+        let n = values.len() as f64;
+        if values.is_empty() {
+            return Stat { mean: f64::NAN, std: f64::NAN };
+        }
+        let mean = values.iter().sum::<f64>() / n;
+        let var = if values.len() > 1 { values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0) } else { 0.0 };
+        Stat { mean, std: var.sqrt() }
+    }
+}
+
+impl fmt::Display for Stat {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let precision = f.precision().unwrap_or(2);
+        write!(f, "{:.*} ± {:.*}", precision, self.mean, precision, self.std)
+    }
+}
+
+/// A Table II row and more, over a set of trials.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Summary {
+    pub config: String,
+    pub space: String,
+    pub population: usize,
+    pub alpha: usize,
+    pub trials: usize,
+    pub seed: u64,
+    pub success_rate: f64,
+    pub h_abs: Stat,
+    pub models: Stat,
+    /// Models examined / M, as a fraction.
+    pub model_rate: f64,
+    pub model_space_size: u64,
+    pub tests: Stat,
+    pub test_length: Stat,
+    pub test_length_per_test: f64,
+    pub collision_rate: f64,
+    pub iterations: Stat,
+    /// Trials in which the confident rule fired, and how often on the truth.
+    pub confident_fired: usize,
+    pub confident_agreed: usize,
+    pub reexamined: u64,
+    pub wall_s: f64,
+    /// Mean h_abs of the fittest model at the end of each iteration (a
+    /// finished trial keeps its last value).
+    pub mean_fittest_wrong_by_iteration: Vec<f64>,
+}
+
+impl Summary {
+    pub fn new(problem: &Problem, params: &Params, seed: u64, results: &[TrialResult], wall_s: f64) -> Summary {
+        let trials = results.len();
+        let models = Stat::of(results.iter().map(|r| r.outcome.models_examined as f64));
+        let tests = Stat::of(results.iter().map(|r| f64::from(r.outcome.tests)));
+        let total_tests: f64 = results.iter().map(|r| f64::from(r.outcome.tests)).sum();
+        let total_collisions: f64 = results.iter().map(|r| f64::from(r.outcome.collisions)).sum();
+        let total_length: f64 = results.iter().map(|r| r.test_length).sum();
+        let iterations = params.max_iterations as usize;
+        let curve = (0..iterations)
+            .map(|i| {
+                let sum: usize = results
+                    .iter()
+                    .map(|r| r.fittest_wrong_by_iteration.get(i).or(r.fittest_wrong_by_iteration.last()).copied().unwrap_or(0))
+                    .sum();
+                sum as f64 / trials.max(1) as f64
+            })
+            .collect();
+        Summary {
+            config: problem.name(),
+            space: format!("{:?}", problem.space_name).to_lowercase(),
+            population: params.population,
+            alpha: params.selection.proposals,
+            trials,
+            seed,
+            success_rate: results.iter().filter(|r| r.success()).count() as f64 / trials.max(1) as f64,
+            h_abs: Stat::of(results.iter().map(|r| r.wrong_elements as f64)),
+            model_rate: models.mean / problem.space.size() as f64,
+            model_space_size: problem.space.size(),
+            models,
+            tests,
+            test_length: Stat::of(results.iter().map(|r| r.test_length)),
+            test_length_per_test: total_length / total_tests.max(1.0),
+            collision_rate: total_collisions / total_tests.max(1.0),
+            iterations: Stat::of(results.iter().map(|r| f64::from(r.outcome.iterations))),
+            confident_fired: results.iter().filter(|r| r.confident_verdict().is_some()).count(),
+            confident_agreed: results.iter().filter(|r| r.confident_verdict() == Some(true)).count(),
+            reexamined: results.iter().map(|r| r.outcome.evolution.reexamined).sum(),
+            wall_s,
+            mean_fittest_wrong_by_iteration: curve,
+        }
+    }
+
+    /// The flat JSON record of `simulate --json`.
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "config": self.config,
+            "space": self.space,
+            "population": self.population,
+            "alpha": self.alpha,
+            "trials": self.trials,
+            "seed": self.seed,
+            "success_rate": self.success_rate,
+            "h_abs_mean": self.h_abs.mean,
+            "h_abs_std": self.h_abs.std,
+            "models_mean": self.models.mean,
+            "models_std": self.models.std,
+            "model_rate": self.model_rate,
+            "model_space_size": self.model_space_size,
+            "tests_mean": self.tests.mean,
+            "tests_std": self.tests.std,
+            "test_length_mean": self.test_length.mean,
+            "test_length_std": self.test_length.std,
+            "test_length_per_test": self.test_length_per_test,
+            "collision_rate": self.collision_rate,
+            "iterations_mean": self.iterations.mean,
+            "confident_fired": self.confident_fired,
+            "confident_agreed": self.confident_agreed,
+            "confident_agreement_rate": if self.confident_fired > 0 { self.confident_agreed as f64 / self.confident_fired as f64 } else { f64::NAN },
+            "reexamined": self.reexamined,
+            "wall_s": self.wall_s,
+            "mean_fittest_h_abs_by_iteration": self.mean_fittest_wrong_by_iteration,
+        })
+    }
+
+    /// The Table II columns as one line.
+    pub fn table_row(&self) -> String {
+        format!(
+            "| {} | {} | {} | {:.0} | {:.2} | {:.0} | {:.4} | {:.1} | {:.1} |",
+            self.space,
+            self.population,
+            self.alpha,
+            self.success_rate * 100.0,
+            self.h_abs,
+            self.models,
+            self.model_rate * 100.0,
+            self.tests,
+            self.test_length,
+        )
+    }
+}

@@ -1,0 +1,44 @@
+//! One model-space type for the drivers: order or axes, chosen by config.
+
+use bodyschema_core::kinematics::Model;
+use bodyschema_core::space::{AxesSpace, ModelSpace, OrderSpace};
+use rand_core::Rng;
+
+#[derive(Clone, Debug)]
+pub enum AnySpace {
+    Order(OrderSpace),
+    Axes(AxesSpace),
+}
+
+impl AnySpace {
+    fn inner(&self) -> &dyn ModelSpace {
+        match self {
+            AnySpace::Order(space) => space,
+            AnySpace::Axes(space) => space,
+        }
+    }
+}
+
+impl ModelSpace for AnySpace {
+    fn size(&self) -> u64 {
+        self.inner().size()
+    }
+    fn elements(&self) -> usize {
+        self.inner().elements()
+    }
+    fn random(&self, rng: &mut dyn Rng) -> Model {
+        self.inner().random(rng)
+    }
+    fn mutate(&self, parent: &Model, rng: &mut dyn Rng) -> Model {
+        self.inner().mutate(parent, rng)
+    }
+    fn rank(&self, model: &Model) -> Option<u64> {
+        self.inner().rank(model)
+    }
+    fn unrank(&self, rank: u64) -> Option<Model> {
+        self.inner().unrank(rank)
+    }
+    fn wrong_elements(&self, model: &Model, reference: &Model) -> usize {
+        self.inner().wrong_elements(model, reference)
+    }
+}
