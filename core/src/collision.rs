@@ -6,15 +6,19 @@
 //! stops at the first contact found. Both the predictions of candidate models
 //! and the simulated true robot use this one function.
 
+use crate::geometry::query::capsule_capsule_exact;
 use crate::kinematics::{JointMotions, Model, PosedRobot, Robot, pose_robot};
 use crate::world::World;
-use crate::geometry::query::capsule_capsule_exact;
 
 /// Whether the posed robot touches an obstacle or itself.
 pub fn collides(robot: &Robot, world: &World, posed: &PosedRobot) -> bool {
     let links = posed.capsules.as_slice();
     for link in links {
-        if world.obstacles().iter().any(|obstacle| obstacle.touches(link)) {
+        if world
+            .obstacles()
+            .iter()
+            .any(|obstacle| obstacle.touches(link))
+        {
             return true;
         }
     }
@@ -33,7 +37,13 @@ pub fn collides(robot: &Robot, world: &World, posed: &PosedRobot) -> bool {
 }
 
 /// Poses `model` at `motions` into `scratch` and checks it.
-pub fn model_collides(robot: &Robot, world: &World, model: &Model, motions: &JointMotions, scratch: &mut PosedRobot) -> bool {
+pub fn model_collides(
+    robot: &Robot,
+    world: &World,
+    model: &Model,
+    motions: &JointMotions,
+    scratch: &mut PosedRobot,
+) -> bool {
     pose_robot(robot, model, motions, scratch);
     collides(robot, world, scratch)
 }

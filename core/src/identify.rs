@@ -48,11 +48,21 @@ pub enum StopRule {
 pub enum Error {
     /// μ + λ is zero, above the population capacity `P`, or not a multiple
     /// of `1 + λ/μ`.
-    PopulationSize { population: usize, capacity: usize, per_family: usize },
+    PopulationSize {
+        population: usize,
+        capacity: usize,
+        per_family: usize,
+    },
     /// μ + λ exceeds the number of models M.
-    PopulationExceedsSpace { population: usize, models: u64 },
+    PopulationExceedsSpace {
+        population: usize,
+        models: u64,
+    },
     /// The bank cannot hold μ + λ + λ·(max_iterations − 1) models.
-    BankTooSmall { needed: usize, capacity: usize },
+    BankTooSmall {
+        needed: usize,
+        capacity: usize,
+    },
     /// A parameter is out of range; the name says which.
     Parameter(&'static str),
     /// The truth or the start is not a model of the space / not a valid
@@ -68,21 +78,35 @@ pub enum Error {
 impl core::fmt::Display for Error {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
-            Error::PopulationSize { population, capacity, per_family } => write!(
+            Error::PopulationSize {
+                population,
+                capacity,
+                per_family,
+            } => write!(
                 f,
                 "population {population} must be between 1 and {capacity} and a multiple of {per_family} (1 + children per parent)"
             ),
             Error::PopulationExceedsSpace { population, models } => {
-                write!(f, "population {population} is larger than the {models} models of the space")
+                write!(
+                    f,
+                    "population {population} is larger than the {models} models of the space"
+                )
             }
             Error::BankTooSmall { needed, capacity } => {
-                write!(f, "the model bank holds {capacity} models but the run may examine {needed}")
+                write!(
+                    f,
+                    "the model bank holds {capacity} models but the run may examine {needed}"
+                )
             }
             Error::Parameter(name) => write!(f, "parameter out of range: {name}"),
             Error::TruthNotInSpace => f.write_str("the true model is not in the model space"),
-            Error::StartOutsideLimits => f.write_str("the start configuration is outside the joint limits"),
+            Error::StartOutsideLimits => {
+                f.write_str("the start configuration is outside the joint limits")
+            }
             Error::NotMoving => f.write_str("observe() without a pending move"),
-            Error::BadReading => f.write_str("the joint reading has the wrong length or a non-finite value"),
+            Error::BadReading => {
+                f.write_str("the joint reading has the wrong length or a non-finite value")
+            }
         }
     }
 }
@@ -178,15 +202,25 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
         let population = params.population;
         let per_family = params.evolution.children_per_parent + 1;
         if population == 0 || population > P || population % per_family != 0 {
-            return Err(Error::PopulationSize { population, capacity: P, per_family });
+            return Err(Error::PopulationSize {
+                population,
+                capacity: P,
+                per_family,
+            });
         }
         if population as u64 > space.size() {
-            return Err(Error::PopulationExceedsSpace { population, models: space.size() });
+            return Err(Error::PopulationExceedsSpace {
+                population,
+                models: space.size(),
+            });
         }
         let children = population - population / per_family;
         let needed = population + children * (params.max_iterations.max(1) as usize - 1);
         if needed > B {
-            return Err(Error::BankTooSmall { needed, capacity: B });
+            return Err(Error::BankTooSmall {
+                needed,
+                capacity: B,
+            });
         }
         check_params(&params)?;
         if truth.is_some_and(|t| space.rank(&t).is_none()) {
@@ -274,7 +308,11 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
     /// The result of the pending move: whether the collision sensor fired on
     /// the way, and the encoder reading once the robot has stopped (at the
     /// target, or back at the start after a contact).
-    pub fn observe(&mut self, collided: bool, reading: &JointVector) -> Result<Option<IterationEnd>, Error> {
+    pub fn observe(
+        &mut self,
+        collided: bool,
+        reading: &JointVector,
+    ) -> Result<Option<IterationEnd>, Error> {
         let State::Moving(selection) = &self.state else {
             return Err(Error::NotMoving);
         };
@@ -297,7 +335,11 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
         let slot = self.population.fittest()?;
         let fittest = *self.population.models().get(slot)?;
         let error = self.population.error().get(slot).copied().unwrap_or(0.0);
-        let end = IterationEnd { iteration: self.iteration, fittest, fittest_error: error };
+        let end = IterationEnd {
+            iteration: self.iteration,
+            fittest,
+            fittest_error: error,
+        };
         self.last_fittest = Some(fittest);
 
         if self.truth_found_at.is_none() && self.truth == Some(fittest) {
@@ -333,7 +375,10 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
     fn update_confidence(&mut self, slot: usize) {
         let error = self.population.error();
         let h = error.get(slot).copied().unwrap_or(f32::INFINITY);
-        let unique = error.iter().enumerate().all(|(i, &other)| i == slot || other > h);
+        let unique = error
+            .iter()
+            .enumerate()
+            .all(|(i, &other)| i == slot || other > h);
         let clean = self.population.misses().get(slot) == Some(&0);
         let rank = self.population.ranks().get(slot).copied();
         self.leader = match (unique && clean, rank, self.leader) {
@@ -356,7 +401,11 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
     fn outcome_with(&self, reason: StopReason) -> Outcome {
         let fittest = self
             .last_fittest
-            .or_else(|| self.population.fittest().and_then(|s| self.population.models().get(s).copied()))
+            .or_else(|| {
+                self.population
+                    .fittest()
+                    .and_then(|s| self.population.models().get(s).copied())
+            })
             .unwrap_or_else(|| Model::nominal(&self.robot));
         Outcome {
             reason,
@@ -419,14 +468,35 @@ fn check_params(params: &Params) -> Result<(), Error> {
     let e = &params.evolution;
     let checks: [(bool, &'static str); 10] = [
         (s.proposals >= 1, "alpha must be at least 1"),
-        ((1..=MAX_SAMPLES).contains(&s.samples), "beta must be between 1 and 8"),
-        ((1..=params.population).contains(&s.judges), "gamma must be between 1 and the population"),
-        (s.step_size.is_finite() && s.step_size > 0.0, "step_size must be positive"),
-        ((1..=MAX_PATH_CHECKS).contains(&s.path_checks), "path_checks must be between 1 and 8"),
-        (params.tests_per_iteration >= 1, "tests_per_iteration must be at least 1"),
-        (params.max_iterations >= 1, "max_iterations must be at least 1"),
+        (
+            (1..=MAX_SAMPLES).contains(&s.samples),
+            "beta must be between 1 and 8",
+        ),
+        (
+            (1..=params.population).contains(&s.judges),
+            "gamma must be between 1 and the population",
+        ),
+        (
+            s.step_size.is_finite() && s.step_size > 0.0,
+            "step_size must be positive",
+        ),
+        (
+            (1..=MAX_PATH_CHECKS).contains(&s.path_checks),
+            "path_checks must be between 1 and 8",
+        ),
+        (
+            params.tests_per_iteration >= 1,
+            "tests_per_iteration must be at least 1",
+        ),
+        (
+            params.max_iterations >= 1,
+            "max_iterations must be at least 1",
+        ),
         (e.tournament >= 1, "tournament must be at least 1"),
-        ((0.0..=1.0).contains(&e.seed_probability), "seed_probability must be in [0, 1]"),
+        (
+            (0.0..=1.0).contains(&e.seed_probability),
+            "seed_probability must be in [0, 1]",
+        ),
         (e.max_redraws >= 1, "max_redraws must be at least 1"),
     ];
     match checks.iter().find(|(ok, _)| !ok) {

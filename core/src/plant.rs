@@ -30,7 +30,9 @@ pub enum PlantError {
 impl core::fmt::Display for PlantError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.write_str(match self {
-            PlantError::StartInCollision => "the true robot is in collision at the start configuration",
+            PlantError::StartInCollision => {
+                "the true robot is in collision at the start configuration"
+            }
             PlantError::StartOutsideLimits => "the start configuration is outside the joint limits",
             PlantError::BadIncrement => "the plant increment must be a positive number",
         })
@@ -97,15 +99,27 @@ impl Plant {
     /// Whether the true robot at true joint positions `q` touches anything.
     pub fn in_contact(&mut self, q: &JointVector) -> bool {
         let motions = JointMotions::new(&self.robot, q);
-        model_collides(&self.robot, &self.world, &self.truth, &motions, &mut self.scratch)
+        model_collides(
+            &self.robot,
+            &self.world,
+            &self.truth,
+            &motions,
+            &mut self.scratch,
+        )
     }
 
     /// Moves toward `target` (clamped to the joint limits).
     pub fn execute(&mut self, target: &JointVector) -> MoveResult {
         let command = self.robot.clamp(target);
         let mut true_target = command;
-        for (value, module) in true_target.as_mut_slice().iter_mut().zip(self.robot.modules()) {
-            *value = module.joint.clamp(*value - self.sensor.sample(module.joint.accuracy, &mut self.rng));
+        for (value, module) in true_target
+            .as_mut_slice()
+            .iter_mut()
+            .zip(self.robot.modules())
+        {
+            *value = module
+                .joint
+                .clamp(*value - self.sensor.sample(module.joint.accuracy, &mut self.rng));
         }
         let start = self.position;
         let largest_step = start
@@ -119,13 +133,24 @@ impl Plant {
             let point = start.lerp(&true_target, k as f32 / steps as f32);
             if self.in_contact(&point) {
                 // Stop, then servo back to the start reading.
-                return MoveResult { collided: true, reading: self.reading, travelled: 2.0 * self.reading.distance(&start.lerp(&command, k as f32 / steps as f32)) };
+                return MoveResult {
+                    collided: true,
+                    reading: self.reading,
+                    travelled: 2.0
+                        * self
+                            .reading
+                            .distance(&start.lerp(&command, k as f32 / steps as f32)),
+                };
             }
         }
         let travelled = self.reading.distance(&command);
         self.position = true_target;
         self.reading = command;
-        MoveResult { collided: false, reading: command, travelled }
+        MoveResult {
+            collided: false,
+            reading: command,
+            travelled,
+        }
     }
 
     pub fn truth(&self) -> &Model {

@@ -38,7 +38,8 @@ impl SensorPdf {
                 // Box–Muller, redrawn beyond 2σ (bounded: 2σ holds 95 %).
                 for _ in 0..32 {
                     let (u, v) = (unit(rng).max(f32::MIN_POSITIVE), unit(rng));
-                    let z = libm::sqrtf(-2.0 * libm::logf(u)) * libm::cosf(core::f32::consts::TAU * v);
+                    let z =
+                        libm::sqrtf(-2.0 * libm::logf(u)) * libm::cosf(core::f32::consts::TAU * v);
                     if libm::fabsf(z) <= 2.0 {
                         return z * accuracy * 0.5;
                     }
@@ -85,13 +86,19 @@ impl Proposal {
             *value = uniform(rng, module.joint.lower, module.joint.upper);
         }
         let distance = q0.distance(&random);
-        let t = if distance > params.step_size { params.step_size / distance } else { 1.0 };
+        let t = if distance > params.step_size {
+            params.step_size / distance
+        } else {
+            1.0
+        };
         let target = robot.clamp(&q0.lerp(&random, t));
         let mut samples = heapless::Vec::new();
         for _ in 0..params.samples.clamp(1, MAX_SAMPLES) {
             let mut sample = target;
             for (value, module) in sample.as_mut_slice().iter_mut().zip(robot.modules()) {
-                *value = module.joint.clamp(*value + params.sensor.sample(module.joint.accuracy, rng));
+                *value = module
+                    .joint
+                    .clamp(*value + params.sensor.sample(module.joint.accuracy, rng));
             }
             let _ = samples.push(sample);
         }
@@ -117,23 +124,37 @@ impl CheckPoints {
                 let _ = motions.push(JointMotions::new(robot, &point));
             }
         }
-        CheckPoints { motions, per_sample }
+        CheckPoints {
+            motions,
+            per_sample,
+        }
     }
 
     /// `c_m` of one model: the fraction of samples whose path touches.
-    fn predict(&self, robot: &Robot, world: &World, model: &crate::kinematics::Model, scratch: &mut PosedRobot) -> f32 {
+    fn predict(
+        &self,
+        robot: &Robot,
+        world: &World,
+        model: &crate::kinematics::Model,
+        scratch: &mut PosedRobot,
+    ) -> f32 {
         let samples = self.motions.len() / self.per_sample;
         let hits = self
             .motions
             .chunks(self.per_sample)
-            .filter(|path| path.iter().any(|m| model_collides(robot, world, model, m, scratch)))
+            .filter(|path| {
+                path.iter()
+                    .any(|m| model_collides(robot, world, model, m, scratch))
+            })
             .count();
         hits as f32 / samples.max(1) as f32
     }
 }
 
 fn variance(values: impl Iterator<Item = f32> + Clone) -> f32 {
-    let (n, sum) = values.clone().fold((0u32, 0.0f32), |(n, s), v| (n + 1, s + v));
+    let (n, sum) = values
+        .clone()
+        .fold((0u32, 0.0f32), |(n, s), v| (n + 1, s + v));
     if n == 0 {
         return 0.0;
     }
@@ -178,7 +199,11 @@ pub fn select_test<const P: usize>(
         }
     }
     let Some((proposal, points, spread)) = best else {
-        return Selection { target: *q0, predicted, variance: 0.0 };
+        return Selection {
+            target: *q0,
+            predicted,
+            variance: 0.0,
+        };
     };
     // The other models only need predicting for the chosen motion.
     let judge_set = |slot: usize| judges.iter().any(|&j| usize::from(j) == slot);
@@ -187,5 +212,9 @@ pub fn select_test<const P: usize>(
             *out = points.predict(robot, world, model, scratch);
         }
     }
-    Selection { target: proposal.target, predicted, variance: spread }
+    Selection {
+        target: proposal.target,
+        predicted,
+        variance: spread,
+    }
 }

@@ -7,7 +7,11 @@ use crate::world::{Shape, World};
 /// A planar-ish arm of `n` modules, each a 0.3 m link along its z axis,
 /// joints about z, the next joint frame rotated by 90° about x.
 pub fn module(length: f32) -> Module {
-    let capsule = Capsule::new(Point::new(0.0, 0.0, 0.05), Point::new(0.0, 0.0, length - 0.05), 0.04);
+    let capsule = Capsule::new(
+        Point::new(0.0, 0.0, 0.05),
+        Point::new(0.0, 0.0, length - 0.05),
+        0.04,
+    );
     Module {
         joint: Joint {
             kind: JointKind::Revolute,
@@ -18,7 +22,10 @@ pub fn module(length: f32) -> Module {
             accuracy: 0.01,
         },
         link: Link {
-            to_next: Pose::new(Vector::new(0.0, 0.0, length), Vector::new(core::f32::consts::FRAC_PI_2, 0.0, 0.0)),
+            to_next: Pose::new(
+                Vector::new(0.0, 0.0, length),
+                Vector::new(core::f32::consts::FRAC_PI_2, 0.0, 0.0),
+            ),
             capsules: heapless::Vec::from_slice(&[capsule]).unwrap(),
         },
     }
@@ -45,7 +52,10 @@ pub fn robot(arms: usize, n: usize) -> Robot {
 pub fn world() -> World {
     World::new(&[
         Shape::HalfSpace(HalfSpace::new(Vector::z(), 0.0).unwrap()),
-        Shape::Cuboid(Cuboid::from_corners(Point::new(0.5, -1.0, 0.0), Point::new(1.0, 1.0, 0.3))),
+        Shape::Cuboid(Cuboid::from_corners(
+            Point::new(0.5, -1.0, 0.0),
+            Point::new(1.0, 1.0, 0.3),
+        )),
     ])
     .unwrap()
 }

@@ -2,7 +2,9 @@
 //! walls, the floor.
 
 use crate::capacity::MAX_OBSTACLES;
-use crate::geometry::query::{capsule_cuboid_exact, capsule_half_space_exact, capsule_sphere_exact};
+use crate::geometry::query::{
+    capsule_cuboid_exact, capsule_half_space_exact, capsule_sphere_exact,
+};
 use crate::geometry::{Cuboid, HalfSpace, Sphere};
 use crate::kinematics::PosedCapsule;
 

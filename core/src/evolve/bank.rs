@@ -8,7 +8,9 @@ pub struct ModelBank<const B: usize> {
 
 impl<const B: usize> ModelBank<B> {
     pub fn new() -> Self {
-        ModelBank { ranks: heapless::Vec::new() }
+        ModelBank {
+            ranks: heapless::Vec::new(),
+        }
     }
 
     pub fn contains(&self, rank: u64) -> bool {

@@ -74,7 +74,12 @@ impl<const P: usize> Population<P> {
     /// and predictions `c_m` (one per slot).
     pub fn record(&mut self, collided: bool, predicted: &[f32]) {
         let c = if collided { 1.0 } else { 0.0 };
-        for ((h, misses), c_m) in self.error.iter_mut().zip(self.misses.iter_mut()).zip(predicted) {
+        for ((h, misses), c_m) in self
+            .error
+            .iter_mut()
+            .zip(self.misses.iter_mut())
+            .zip(predicted)
+        {
             let miss = libm::fabsf(c - c_m);
             *h += miss;
             if miss > 0.5 {
@@ -113,7 +118,11 @@ impl<const P: usize> Population<P> {
         let mut filled = 0;
         for i in 0..self.len() {
             let mut at = filled;
-            while at > 0 && out.get(at - 1).is_some_and(|&prev| self.fitter(i, usize::from(prev))) {
+            while at > 0
+                && out
+                    .get(at - 1)
+                    .is_some_and(|&prev| self.fitter(i, usize::from(prev)))
+            {
                 at -= 1;
             }
             if at >= k {

@@ -44,12 +44,16 @@ pub fn evolve<S: ModelSpace + ?Sized, const P: usize, const B: usize>(
     rng: &mut dyn Rng,
     stats: &mut EvolutionStats,
 ) {
-    let Some(fittest) = population.fittest() else { return };
+    let Some(fittest) = population.fittest() else {
+        return;
+    };
     let size = population.len();
     let parents = parents.clamp(1, size);
 
     let mut chosen: heapless::Vec<u16, P> = heapless::Vec::new();
-    let mut remaining: heapless::Vec<u16, P> = (0..size as u16).filter(|&i| usize::from(i) != fittest).collect();
+    let mut remaining: heapless::Vec<u16, P> = (0..size as u16)
+        .filter(|&i| usize::from(i) != fittest)
+        .collect();
     let _ = chosen.push(fittest as u16);
     while chosen.len() < parents && !remaining.is_empty() {
         // Entrants: the first `entrants` of `remaining` after a partial shuffle.
@@ -74,13 +78,18 @@ pub fn evolve<S: ModelSpace + ?Sized, const P: usize, const B: usize>(
 
     let old = core::mem::take(population);
     for &slot in &chosen {
-        if let (Some(model), Some(&rank)) = (old.models().get(usize::from(slot)), old.ranks().get(usize::from(slot))) {
+        if let (Some(model), Some(&rank)) = (
+            old.models().get(usize::from(slot)),
+            old.ranks().get(usize::from(slot)),
+        ) {
             population.push(*model, rank);
         }
     }
     'parents: for &slot in &chosen {
-        let (Some(parent), Some(&parent_rank)) = (old.models().get(usize::from(slot)), old.ranks().get(usize::from(slot)))
-        else {
+        let (Some(parent), Some(&parent_rank)) = (
+            old.models().get(usize::from(slot)),
+            old.ranks().get(usize::from(slot)),
+        ) else {
             continue;
         };
         for _ in 0..params.children_per_parent {
@@ -95,7 +104,9 @@ pub fn evolve<S: ModelSpace + ?Sized, const P: usize, const B: usize>(
                 } else {
                     space.mutate(parent, rng)
                 };
-                let Some(rank) = space.rank(&child) else { continue };
+                let Some(rank) = space.rank(&child) else {
+                    continue;
+                };
                 if population.contains_rank(rank) {
                     continue;
                 }

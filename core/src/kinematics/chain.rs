@@ -27,7 +27,9 @@ impl JointMotions {
             .iter_mut()
             .zip(motions.half_cos.iter_mut())
             .zip(motions.prismatic.iter_mut());
-        for ((module, ((sin, cos), prismatic)), value) in robot.modules().iter().zip(terms).zip(q.as_slice()) {
+        for ((module, ((sin, cos), prismatic)), value) in
+            robot.modules().iter().zip(terms).zip(q.as_slice())
+        {
             match module.joint.kind {
                 JointKind::Revolute => (*sin, *cos) = libm::sincosf(value * 0.5),
                 JointKind::Prismatic => *prismatic = true,
@@ -89,7 +91,13 @@ pub fn pose_robot(robot: &Robot, model: &Model, motions: &JointMotions, out: &mu
     out.joint_frames.clear();
     for (arm_index, arm) in robot.arms().iter().enumerate() {
         let mut frame = arm.mount;
-        for (position, slot) in model.slots().iter().enumerate().take(arm.positions().end).skip(arm.positions().start) {
+        for (position, slot) in model
+            .slots()
+            .iter()
+            .enumerate()
+            .take(arm.positions().end)
+            .skip(arm.positions().start)
+        {
             let Some(module) = robot.module(usize::from(slot.module)) else {
                 continue;
             };

@@ -22,7 +22,11 @@ pub fn tip_sigma_max(robot: &Robot, model: &Model, q: &JointVector) -> f32 {
             };
             jjt += column * column.transpose();
         }
-        let largest = jjt.symmetric_eigenvalues().iter().copied().fold(0.0f32, f32::max);
+        let largest = jjt
+            .symmetric_eigenvalues()
+            .iter()
+            .copied()
+            .fold(0.0f32, f32::max);
         sigma = sigma.max(libm::sqrtf(largest.max(0.0)));
     }
     sigma
@@ -31,6 +35,10 @@ pub fn tip_sigma_max(robot: &Robot, model: &Model, q: &JointVector) -> f32 {
 /// Eq. 5: the largest tool displacement the encoder accuracies allow at `q`,
 /// to first order.
 pub fn pose_error_bound(robot: &Robot, model: &Model, q: &JointVector) -> f32 {
-    let accuracy: f32 = robot.modules().iter().map(|m| m.joint.accuracy * m.joint.accuracy).sum();
+    let accuracy: f32 = robot
+        .modules()
+        .iter()
+        .map(|m| m.joint.accuracy * m.joint.accuracy)
+        .sum();
     libm::sqrtf(accuracy) * tip_sigma_max(robot, model, q)
 }

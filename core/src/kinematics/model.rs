@@ -22,7 +22,10 @@ impl Model {
     /// The robot as described: module `i` at position `i` with its own axis.
     pub fn nominal(robot: &Robot) -> Model {
         let mut model = Model {
-            slots: [Slot { module: 0, axis: Axis::Z }; MAX_MODULES],
+            slots: [Slot {
+                module: 0,
+                axis: Axis::Z,
+            }; MAX_MODULES],
             len: robot.module_count() as u8,
         };
         for (position, slot) in model.slots_mut().iter_mut().enumerate() {
@@ -66,7 +69,10 @@ impl core::fmt::Display for Model {
             if i > 0 {
                 f.write_str(" ")?;
             }
-            let axis = ["x", "y", "z"].get(slot.axis.index()).copied().unwrap_or("?");
+            let axis = ["x", "y", "z"]
+                .get(slot.axis.index())
+                .copied()
+                .unwrap_or("?");
             write!(f, "{}{}", slot.module, axis)?;
         }
         f.write_str("]")
@@ -77,7 +83,10 @@ impl Model {
     /// A model from its slots; `None` past [`MAX_MODULES`].
     pub fn from_slots(slots: &[Slot]) -> Option<Model> {
         let mut model = Model {
-            slots: [Slot { module: 0, axis: Axis::Z }; MAX_MODULES],
+            slots: [Slot {
+                module: 0,
+                axis: Axis::Z,
+            }; MAX_MODULES],
             len: u8::try_from(slots.len()).ok()?,
         };
         model.slots.get_mut(..slots.len())?.copy_from_slice(slots);

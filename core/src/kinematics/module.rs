@@ -56,7 +56,11 @@ impl Joint {
     /// `q` clamped into `[lower, upper]`; `lower` for NaN.
     #[inline]
     pub fn clamp(&self, q: f32) -> f32 {
-        if q.is_nan() { self.lower } else { q.clamp(self.lower, self.upper) }
+        if q.is_nan() {
+            self.lower
+        } else {
+            q.clamp(self.lower, self.upper)
+        }
     }
 }
 

@@ -27,7 +27,9 @@ pub enum RobotError {
     ArmsDoNotCoverModules,
     /// A joint's limits are not finite with `lower < upper`, or its accuracy
     /// or velocity is negative or not finite.
-    BadJoint { module: usize },
+    BadJoint {
+        module: usize,
+    },
 }
 
 impl core::fmt::Display for RobotError {
@@ -35,9 +37,9 @@ impl core::fmt::Display for RobotError {
         match self {
             RobotError::TooManyModules => write!(f, "more than {MAX_MODULES} modules"),
             RobotError::TooManyArms => write!(f, "more than {MAX_ARMS} arms"),
-            RobotError::ArmsDoNotCoverModules => {
-                f.write_str("the arms must take the modules in order, each at least one, all of them")
-            }
+            RobotError::ArmsDoNotCoverModules => f.write_str(
+                "the arms must take the modules in order, each at least one, all of them",
+            ),
             RobotError::BadJoint { module } => write!(
                 f,
                 "module {module}: joint limits must be finite with lower < upper, accuracy and velocity finite and >= 0"
@@ -84,7 +86,11 @@ impl Robot {
                 return Err(RobotError::BadJoint { module: index });
             }
         }
-        Ok(Robot { modules, arms, neighbour_skip })
+        Ok(Robot {
+            modules,
+            arms,
+            neighbour_skip,
+        })
     }
 
     pub fn modules(&self) -> &[Module] {
@@ -111,8 +117,13 @@ impl Robot {
     /// missing ones taken from the lower limit).
     pub fn clamp(&self, q: &JointVector) -> JointVector {
         let mut out = JointVector::zeros(self.modules.len()).unwrap_or(*q);
-        for (index, (value, module)) in out.as_mut_slice().iter_mut().zip(&self.modules).enumerate() {
-            *value = module.joint.clamp(if index < q.len() { q.get(index) } else { f32::NAN });
+        for (index, (value, module)) in out.as_mut_slice().iter_mut().zip(&self.modules).enumerate()
+        {
+            *value = module.joint.clamp(if index < q.len() {
+                q.get(index)
+            } else {
+                f32::NAN
+            });
         }
         out
     }
@@ -128,6 +139,8 @@ impl Robot {
 
     /// Whether every joint is revolute (test lengths are then in radians).
     pub fn all_revolute(&self) -> bool {
-        self.modules.iter().all(|m| m.joint.kind == JointKind::Revolute)
+        self.modules
+            .iter()
+            .all(|m| m.joint.kind == JointKind::Revolute)
     }
 }

@@ -101,5 +101,8 @@ fn spaces_reject_models_outside_them() {
     assert_eq!(order.rank(&turned), None);
     assert_eq!(axes.rank(&swapped), None);
     assert_eq!(axes.rank(&turned), None, "position 0 is known");
-    assert_eq!(AxesSpace::new(&robot, &[9]).err(), Some(SpaceError::UnknownPosition { position: 9 }));
+    assert_eq!(
+        AxesSpace::new(&robot, &[9]).err(),
+        Some(SpaceError::UnknownPosition { position: 9 })
+    );
 }
