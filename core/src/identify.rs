@@ -201,7 +201,7 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
     ) -> Result<Self, Error> {
         let population = params.population;
         let per_family = params.evolution.children_per_parent + 1;
-        if population == 0 || population > P || population % per_family != 0 {
+        if population == 0 || population > P || !population.is_multiple_of(per_family) {
             return Err(Error::PopulationSize {
                 population,
                 capacity: P,
@@ -266,10 +266,10 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
                 break;
             }
             let model = self.space.random(&mut self.rng);
-            if let Some(rank) = self.space.rank(&model) {
-                if let Ok(true) = self.bank.insert(rank) {
-                    self.population.push(model, rank);
-                }
+            if let Some(rank) = self.space.rank(&model)
+                && let Ok(true) = self.bank.insert(rank)
+            {
+                self.population.push(model, rank);
             }
         }
         // Nearly exhausted tiny spaces: fill by rank order.
@@ -390,10 +390,12 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
         };
         if let Some((rank, tests)) = self.leader {
             let confirm = self.params.confirm_tests;
-            if confirm > 0 && tests >= confirm && self.confident.is_none() {
-                if let Some(model) = self.space.unrank(rank) {
-                    self.confident = Some((self.iteration, model));
-                }
+            if confirm > 0
+                && tests >= confirm
+                && self.confident.is_none()
+                && let Some(model) = self.space.unrank(rank)
+            {
+                self.confident = Some((self.iteration, model));
             }
         }
     }

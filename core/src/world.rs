@@ -39,10 +39,10 @@ impl Obstacle {
     /// Whether a link capsule touches this obstacle.
     #[inline]
     pub fn touches(&self, link: &PosedCapsule) -> bool {
-        if let Some(bound) = &self.bound {
-            if !bound.overlaps(&link.bound) {
-                return false;
-            }
+        if let Some(bound) = &self.bound
+            && !bound.overlaps(&link.bound)
+        {
+            return false;
         }
         match &self.shape {
             Shape::Sphere(sphere) => capsule_sphere_exact(&link.capsule, sphere),

@@ -6,6 +6,6 @@ mod bank;
 mod population;
 mod strategy;
 
-pub use bank::ModelBank;
+pub use bank::{BankFull, ModelBank};
 pub use population::Population;
 pub use strategy::{EvolutionParams, EvolutionStats, evolve};

@@ -21,12 +21,12 @@ pub fn capsule_cuboid_exact(capsule: &Capsule, cuboid: &Cuboid) -> bool {
     // Breakpoints: where a coordinate crosses +h_i or -h_i, inside (0, 1).
     let mut breaks = [1.0 as Real; 7];
     let mut count = 0;
-    for axis in 0..3 {
-        if d[axis] == 0.0 {
+    for ((&ai, &di), &hi) in a.coords.iter().zip(d.iter()).zip(h.iter()) {
+        if di == 0.0 {
             continue;
         }
-        for face in [h[axis], -h[axis]] {
-            let t = (face - a[axis]) / d[axis];
+        for face in [hi, -hi] {
+            let t = (face - ai) / di;
             if t > 0.0 && t < 1.0 {
                 if let Some(slot) = breaks.get_mut(count) {
                     *slot = t;
@@ -43,17 +43,17 @@ pub fn capsule_cuboid_exact(capsule: &Capsule, cuboid: &Cuboid) -> bool {
         // On (start, end) each axis is above, below or inside its slab.
         let mid = (start + end) * 0.5;
         let (mut quadratic, mut linear) = (0.0, 0.0);
-        for axis in 0..3 {
-            let x = a[axis] + d[axis] * mid;
-            let excess = if x > h[axis] {
-                a[axis] - h[axis]
-            } else if x < -h[axis] {
-                a[axis] + h[axis]
+        for ((&ai, &di), &hi) in a.coords.iter().zip(d.iter()).zip(h.iter()) {
+            let x = ai + di * mid;
+            let excess = if x > hi {
+                ai - hi
+            } else if x < -hi {
+                ai + hi
             } else {
                 continue;
             };
-            quadratic += d[axis] * d[axis];
-            linear += d[axis] * excess;
+            quadratic += di * di;
+            linear += di * excess;
         }
         // With no axis outside its slab the whole piece is inside the box.
         let t = if quadratic > 0.0 {
