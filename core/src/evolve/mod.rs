@@ -9,3 +9,6 @@ mod strategy;
 pub use bank::{BankFull, ModelBank};
 pub use population::Population;
 pub use strategy::{EvolutionParams, EvolutionStats, evolve};
+
+#[cfg(test)]
+mod tests;
