@@ -65,3 +65,68 @@ pub fn world() -> World {
     ])
     .unwrap()
 }
+
+/// [`robot`] with every encoder accuracy set to `accuracy`.
+pub fn robot_with_accuracy(arms: usize, n: usize, accuracy: f32) -> Robot {
+    let base = robot(arms, n);
+    let modules: std::vec::Vec<Module> = base
+        .modules()
+        .iter()
+        .map(|m| {
+            let mut m = m.clone();
+            m.joint.accuracy = accuracy;
+            m
+        })
+        .collect();
+    Robot::new(&modules, base.arms(), base.neighbour_skip()).unwrap()
+}
+
+/// A straight module for hand-checked geometry: the joint turns about `axis`
+/// at the link's base, one capsule of `radius` runs from the joint to the
+/// next joint `length` further along z, and the next joint frame is a pure
+/// translation (no twist). Limits ±3 rad, accuracy `accuracy`.
+pub fn straight_module(length: f32, radius: f32, axis: Axis, accuracy: f32) -> Module {
+    let capsule = Capsule::new(Point::origin(), Point::new(0.0, 0.0, length), radius);
+    Module {
+        joint: Joint {
+            kind: JointKind::Revolute,
+            axis,
+            lower: -3.0,
+            upper: 3.0,
+            max_velocity: 1.0,
+            accuracy,
+        },
+        link: Link {
+            to_next: Pose::translation(0.0, 0.0, length),
+            capsules: heapless::Vec::from_slice(&[capsule]).unwrap(),
+        },
+    }
+}
+
+/// One arm per `(mount, module lengths)` of [`straight_module`]s about `axis`.
+pub fn straight_robot(
+    arms: &[(Pose, &[f32])],
+    radius: f32,
+    axis: Axis,
+    accuracy: f32,
+    neighbour_skip: u8,
+) -> Robot {
+    let mut modules = std::vec::Vec::new();
+    let mut mounts = std::vec::Vec::new();
+    for (mount, lengths) in arms {
+        mounts.push(Arm {
+            mount: *mount,
+            first: modules.len() as u8,
+            len: lengths.len() as u8,
+        });
+        for &length in *lengths {
+            modules.push(straight_module(length, radius, axis, accuracy));
+        }
+    }
+    Robot::new(&modules, &mounts, neighbour_skip).unwrap()
+}
+
+/// A joint vector from values.
+pub fn q(values: &[f32]) -> crate::kinematics::JointVector {
+    crate::kinematics::JointVector::from_slice(values).unwrap()
+}
