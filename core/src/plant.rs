@@ -130,16 +130,15 @@ impl Plant {
             .fold(0.0f32, f32::max);
         let steps = libm::ceilf(largest_step / self.increment).max(1.0) as u32;
         for k in 1..=steps {
-            let point = start.lerp(&true_target, k as f32 / steps as f32);
-            if self.in_contact(&point) {
-                // Stop, then servo back to the start reading.
+            let fraction = k as f32 / steps as f32;
+            if self.in_contact(&start.lerp(&true_target, fraction)) {
+                // Stop, then servo back to the start reading: there and back
+                // over `fraction` of the commanded move, measured like a free
+                // move (reading to command).
                 return MoveResult {
                     collided: true,
                     reading: self.reading,
-                    travelled: 2.0
-                        * self
-                            .reading
-                            .distance(&start.lerp(&command, k as f32 / steps as f32)),
+                    travelled: 2.0 * fraction * self.reading.distance(&command),
                 };
             }
         }
@@ -188,3 +187,4 @@ pub fn draw_truth<S: ModelSpace + ?Sized>(
         .map(|_| space.random(rng))
         .find(|model| !model_collides(robot, world, model, &motions, &mut scratch))
 }
+
