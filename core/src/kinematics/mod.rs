@@ -23,3 +23,6 @@ pub use joints::JointVector;
 pub use model::{Model, Slot};
 pub use module::{Axis, Joint, JointKind, Link, Module};
 pub use robot::{Arm, Robot, RobotError};
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,510 @@
+#![allow(
+    clippy::unwrap_used,
+    clippy::indexing_slicing,
+    clippy::panic,
+    clippy::expect_used
+)]
+
+use super::*;
+use crate::capacity::MAX_MODULES;
+use crate::geometry::{Point, Pose, Vector};
+use crate::random::uniform;
+use crate::testing::{self, q};
+use core::f32::consts::FRAC_PI_2;
+use rand_core::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use std::vec::Vec;
+
+fn close(a: &Point, b: [f32; 3]) -> bool {
+    (a - Point::new(b[0], b[1], b[2])).norm() < 1e-5
+}
+
+fn assert_capsule(posed: &PosedRobot, index: usize, a: [f32; 3], b: [f32; 3]) {
+    let capsule = &posed.capsules[index].capsule;
+    assert!(
+        close(&capsule.a, a) && close(&capsule.b, b),
+        "capsule {index}: {:?} - {:?}, expected {a:?} - {b:?}",
+        capsule.a,
+        capsule.b
+    );
+}
+
+fn posed(robot: &Robot, model: &Model, values: &[f32]) -> PosedRobot {
+    let mut out = PosedRobot::default();
+    pose_robot(
+        robot,
+        model,
+        &JointMotions::new(robot, &q(values)),
+        &mut out,
+    );
+    out
+}
+
+/// Two straight links about X (0.3 m then 0.2 m) standing on (0, 0, 0.5).
+fn two_links() -> Robot {
+    testing::straight_robot(
+        &[(Pose::translation(0.0, 0.0, 0.5), &[0.3, 0.2])],
+        0.02,
+        Axis::X,
+        0.01,
+        1,
+    )
+}
+
+#[test]
+fn forward_kinematics_of_two_links_with_a_right_angle() {
+    let robot = two_links();
+    let nominal = Model::nominal(&robot);
+
+    let straight = posed(&robot, &nominal, &[0.0, 0.0]);
+    assert_capsule(&straight, 0, [0.0, 0.0, 0.5], [0.0, 0.0, 0.8]);
+    assert_capsule(&straight, 1, [0.0, 0.0, 0.8], [0.0, 0.0, 1.0]);
+
+    // +90° about X turns z into -y.
+    let elbow = posed(&robot, &nominal, &[0.0, FRAC_PI_2]);
+    assert_capsule(&elbow, 0, [0.0, 0.0, 0.5], [0.0, 0.0, 0.8]);
+    assert_capsule(&elbow, 1, [0.0, 0.0, 0.8], [0.0, -0.2, 0.8]);
+    assert!(close(
+        &Point::from(elbow.tips[0].translation.vector),
+        [0.0, -0.2, 0.8]
+    ));
+    assert_eq!(elbow.joint_frames.len(), 2);
+    assert!(close(
+        &Point::from(elbow.joint_frames[1].0.translation.vector),
+        [0.0, 0.0, 0.8]
+    ));
+    assert!((elbow.joint_frames[1].1 - Vector::x()).norm() < 1e-6);
+    assert_eq!((elbow.capsules[1].arm, elbow.capsules[1].position), (0, 1));
+
+    let shoulder = posed(&robot, &nominal, &[FRAC_PI_2, 0.0]);
+    assert_capsule(&shoulder, 0, [0.0, 0.0, 0.5], [0.0, -0.3, 0.5]);
+    assert_capsule(&shoulder, 1, [0.0, -0.3, 0.5], [0.0, -0.5, 0.5]);
+
+    // Joint values travel with their module: module 1 (0.2 m, at π/2) now
+    // sits first.
+    let swapped = Model::from_slots(&[
+        Slot {
+            module: 1,
+            axis: Axis::X,
+        },
+        Slot {
+            module: 0,
+            axis: Axis::X,
+        },
+    ])
+    .unwrap();
+    let moved = posed(&robot, &swapped, &[0.0, FRAC_PI_2]);
+    assert_capsule(&moved, 0, [0.0, 0.0, 0.5], [0.0, -0.2, 0.5]);
+    assert_capsule(&moved, 1, [0.0, -0.2, 0.5], [0.0, -0.5, 0.5]);
+    assert_eq!(
+        moved.capsules[0].position, 0,
+        "chain position, not module index"
+    );
+
+    // About Y, +90° turns z into +x.
+    let about_y = Model::from_slots(&[
+        Slot {
+            module: 0,
+            axis: Axis::Y,
+        },
+        Slot {
+            module: 1,
+            axis: Axis::X,
+        },
+    ])
+    .unwrap();
+    let turned = posed(&robot, &about_y, &[FRAC_PI_2, 0.0]);
+    assert_capsule(&turned, 0, [0.0, 0.0, 0.5], [0.3, 0.0, 0.5]);
+    assert_capsule(&turned, 1, [0.3, 0.0, 0.5], [0.5, 0.0, 0.5]);
+    assert!((turned.joint_frames[0].1 - Vector::y()).norm() < 1e-6);
+
+    // Bounding spheres enclose their capsules.
+    for posed in [&straight, &elbow, &shoulder, &moved, &turned] {
+        for c in &posed.capsules {
+            let reach = c.bound.radius - c.capsule.radius + 1e-6;
+            assert!((c.capsule.a - c.bound.center).norm() <= reach);
+            assert!((c.capsule.b - c.bound.center).norm() <= reach);
+        }
+    }
+}
+
+#[test]
+fn prismatic_joints_slide_along_their_axis() {
+    let mut modules: Vec<Module> = two_links().modules().to_vec();
+    modules[0].joint.kind = JointKind::Prismatic;
+    modules[0].joint.axis = Axis::Z;
+    let robot = Robot::new(&modules, two_links().arms(), 1).unwrap();
+    let out = posed(&robot, &Model::nominal(&robot), &[0.1, FRAC_PI_2]);
+    assert_capsule(&out, 0, [0.0, 0.0, 0.6], [0.0, 0.0, 0.9]);
+    assert_capsule(&out, 1, [0.0, 0.0, 0.9], [0.0, -0.2, 0.9]);
+    assert!(!robot.all_revolute());
+    assert!(two_links().all_revolute());
+}
+
+#[test]
+fn twisted_test_modules_and_two_arms() {
+    // testing::module: capsule from 0.05 to L - 0.05 along z, the next
+    // joint frame L up and turned +90° about x.
+    let robot = testing::robot(2, 2);
+    let out = posed(&robot, &Model::nominal(&robot), &[0.0; 4]);
+    assert_eq!(out.capsules.len(), 4);
+    assert_eq!(out.tips.len(), 2);
+    assert_capsule(&out, 0, [0.0, 0.0, 0.55], [0.0, 0.0, 0.6]);
+    assert_capsule(&out, 1, [0.0, -0.05, 0.65], [0.0, -0.15, 0.65]);
+    // The second arm stands 0.6 m along y.
+    assert_capsule(&out, 2, [0.0, 0.6, 0.55], [0.0, 0.6, 0.6]);
+    assert_capsule(&out, 3, [0.0, 0.55, 0.65], [0.0, 0.45, 0.65]);
+    let places: Vec<(u8, u8)> = out.capsules.iter().map(|c| (c.arm, c.position)).collect();
+    assert_eq!(places, [(0, 0), (0, 1), (1, 0), (1, 1)]);
+    // Joint 1 (about its z, now world -y) spins link 1 about its own axis.
+    let spun = posed(&robot, &Model::nominal(&robot), &[0.0, 1.0, 0.0, 0.0]);
+    assert_capsule(&spun, 1, [0.0, -0.05, 0.65], [0.0, -0.15, 0.65]);
+    // Joint 0 (about world z) swings it.
+    let swung = posed(&robot, &Model::nominal(&robot), &[FRAC_PI_2, 0.0, 0.0, 0.0]);
+    assert_capsule(&swung, 1, [0.05, 0.0, 0.65], [0.15, 0.0, 0.65]);
+}
+
+fn tips(robot: &Robot, model: &Model, q: &JointVector) -> Vec<Vector> {
+    let mut out = PosedRobot::default();
+    pose_robot(robot, model, &JointMotions::new(robot, q), &mut out);
+    out.tips.iter().map(|t| t.translation.vector).collect()
+}
+
+fn largest_displacement(robot: &Robot, model: &Model, q0: &JointVector, delta: &[f32]) -> f32 {
+    let mut moved = *q0;
+    moved
+        .as_mut_slice()
+        .iter_mut()
+        .zip(delta)
+        .for_each(|(v, d)| *v += d);
+    tips(robot, model, q0)
+        .iter()
+        .zip(tips(robot, model, &moved))
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f32::max)
+}
+
+fn random_q(robot: &Robot, rng: &mut Xoshiro256PlusPlus) -> JointVector {
+    let values: Vec<f32> = robot
+        .modules()
+        .iter()
+        .map(|m| uniform(rng, m.joint.lower, m.joint.upper))
+        .collect();
+    q(&values)
+}
+
+#[test]
+fn pose_error_bound_holds_to_first_order() {
+    let accuracy = 1e-3;
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(17);
+    for robot in [
+        testing::robot_with_accuracy(1, 4, accuracy),
+        testing::robot_with_accuracy(2, 5, accuracy),
+    ] {
+        let model = Model::nominal(&robot);
+        let mut worst_ratio: f32 = 0.0;
+        for _ in 0..200 {
+            let q0 = random_q(&robot, &mut rng);
+            let bound = pose_error_bound(&robot, &model, &q0);
+            assert!(bound > 0.0 && bound.is_finite());
+            for _ in 0..20 {
+                let delta: Vec<f32> = robot
+                    .modules()
+                    .iter()
+                    .map(|m| uniform(&mut rng, -m.joint.accuracy, m.joint.accuracy))
+                    .collect();
+                let moved = largest_displacement(&robot, &model, &q0, &delta);
+                assert!(
+                    moved <= bound * (1.0 + 1e-2) + 1e-6,
+                    "moved {moved} > bound {bound}"
+                );
+                worst_ratio = worst_ratio.max(moved / bound);
+            }
+        }
+        assert!(
+            worst_ratio > 0.3,
+            "the random perturbations never came near the bound"
+        );
+    }
+}
+
+#[test]
+fn pose_error_bound_is_tight_within_a_factor_of_two() {
+    // One arm of n = 4 joints, equal accuracies: the bound is σ·Δq·√n, and
+    // the best corner δ = ±Δq of the box moves the tip by at least
+    // σ·Δq·Σ|v_i| >= σ·Δq (v the top right singular vector): bound / 2.
+    let accuracy = 1e-3;
+    let robot = testing::robot_with_accuracy(1, 4, accuracy);
+    let model = Model::nominal(&robot);
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+    for _ in 0..200 {
+        let q0 = random_q(&robot, &mut rng);
+        let bound = pose_error_bound(&robot, &model, &q0);
+        let best = (0..16u32)
+            .map(|signs| {
+                let delta: Vec<f32> = (0..4)
+                    .map(|i| {
+                        if signs & (1 << i) != 0 {
+                            accuracy
+                        } else {
+                            -accuracy
+                        }
+                    })
+                    .collect();
+                largest_displacement(&robot, &model, &q0, &delta)
+            })
+            .fold(0.0, f32::max);
+        assert!(
+            best >= 0.5 * bound * (1.0 - 1e-2),
+            "best corner {best}, bound {bound}"
+        );
+        assert!(best <= bound * (1.0 + 1e-2));
+    }
+}
+
+/// σ_max of a finite-difference position Jacobian (in f64), by power
+/// iteration on JᵀJ per arm, the maximum over arms, with its right singular
+/// vector (over all joints).
+fn numeric_sigma(robot: &Robot, model: &Model, q0: &JointVector) -> (f64, Vec<f64>) {
+    let n = q0.len();
+    let h = 1e-3f32;
+    // Per joint: the tip velocities of every arm, 3 per arm.
+    let mut columns: Vec<Vec<f64>> = Vec::new();
+    for i in 0..n {
+        let (mut plus, mut minus) = (*q0, *q0);
+        plus.as_mut_slice()[i] += h;
+        minus.as_mut_slice()[i] -= h;
+        let column = tips(robot, model, &plus)
+            .iter()
+            .zip(tips(robot, model, &minus))
+            .flat_map(|(p, m)| {
+                (p - m)
+                    .iter()
+                    .map(|d| f64::from(*d) / (2.0 * f64::from(h)))
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        columns.push(column);
+    }
+    let arms = columns[0].len() / 3;
+    let mut best = (0.0, std::vec![0.0; n]);
+    for arm in 0..arms {
+        let col = |j: usize| &columns[j][3 * arm..3 * arm + 3];
+        let mut v = std::vec![1.0f64; n];
+        let mut value = 0.0;
+        for _ in 0..500 {
+            let jv: Vec<f64> = (0..3)
+                .map(|r| (0..n).map(|j| col(j)[r] * v[j]).sum())
+                .collect();
+            let w: Vec<f64> = (0..n)
+                .map(|j| (0..3).map(|r| col(j)[r] * jv[r]).sum())
+                .collect();
+            let norm = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if norm == 0.0 {
+                break;
+            }
+            value = norm / v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            v = w.iter().map(|x| x / norm).collect();
+        }
+        if value.sqrt() > best.0 {
+            best = (value.sqrt(), v);
+        }
+    }
+    best
+}
+
+#[test]
+fn pose_error_bound_is_reached_along_the_worst_direction() {
+    // Eq. 5 with equality: δ of norm |Δq| along the top right singular
+    // vector moves the tip by σ_max·|Δq|.
+    let robot = testing::robot_with_accuracy(2, 4, 1e-3);
+    let model = Model::nominal(&robot);
+    let norm = (robot.module_count() as f32).sqrt() * 1e-3;
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(6);
+    for _ in 0..100 {
+        let q0 = random_q(&robot, &mut rng);
+        let bound = pose_error_bound(&robot, &model, &q0);
+        let (_, v) = numeric_sigma(&robot, &model, &q0);
+        let delta: Vec<f32> = v.iter().map(|x| *x as f32 * norm).collect();
+        let moved = largest_displacement(&robot, &model, &q0, &delta);
+        assert!(
+            moved >= bound * (1.0 - 2e-2) && moved <= bound * (1.0 + 1e-2) + 1e-6,
+            "moved {moved}, bound {bound}"
+        );
+    }
+}
+
+#[test]
+fn tip_sigma_max_matches_a_numeric_jacobian() {
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(23);
+    let mut modules: Vec<Module> = testing::robot(2, 3).modules().to_vec();
+    modules[1].joint.kind = JointKind::Prismatic;
+    let mixed = Robot::new(&modules, testing::robot(2, 3).arms(), 1).unwrap();
+    for robot in [testing::robot(1, 4), testing::robot(2, 3), mixed] {
+        let space = crate::space::OrderSpace::new(&robot).unwrap();
+        for _ in 0..50 {
+            let model = crate::space::ModelSpace::random(&space, &mut rng);
+            let q0 = random_q(&robot, &mut rng);
+            let sigma = f64::from(tip_sigma_max(&robot, &model, &q0));
+            let (numeric, _) = numeric_sigma(&robot, &model, &q0);
+            assert!(
+                (sigma - numeric).abs() <= 1e-2 * numeric + 1e-4,
+                "σ {sigma} vs numeric {numeric} for {model}"
+            );
+        }
+    }
+}
+
+#[test]
+fn joint_vector_helpers() {
+    assert!(JointVector::zeros(MAX_MODULES).is_some());
+    assert!(JointVector::zeros(MAX_MODULES + 1).is_none());
+    assert!(JointVector::from_slice(&[0.0; MAX_MODULES + 1]).is_none());
+    let empty = JointVector::zeros(0).unwrap();
+    assert!(empty.is_empty() && empty.as_slice().is_empty());
+
+    let a = q(&[3.0, 4.0]);
+    assert_eq!(a.len(), 2);
+    assert_eq!(a.as_slice(), &[3.0, 4.0]);
+    assert_eq!(a.get(1), 4.0);
+    assert_eq!(a.get(2), 0.0, "past the end");
+    assert_eq!(a.get(usize::MAX), 0.0);
+    let origin = JointVector::zeros(2).unwrap();
+    assert_eq!(a.distance(&origin), 5.0);
+    assert_eq!(origin.distance(&a), 5.0);
+    // Over the common length only.
+    assert_eq!(a.distance(&q(&[0.0, 0.0, 9.0])), 5.0);
+
+    assert_eq!(origin.lerp(&a, 0.0), origin);
+    assert_eq!(origin.lerp(&a, 1.0), a);
+    assert_eq!(origin.lerp(&a, 0.5), q(&[1.5, 2.0]));
+    assert_eq!(
+        a.lerp(&q(&[5.0]), 0.5).as_slice(),
+        &[4.0, 4.0],
+        "missing values stay"
+    );
+
+    assert!(a.is_finite());
+    assert!(!q(&[0.0, f32::NAN]).is_finite());
+    assert!(!q(&[f32::INFINITY]).is_finite());
+    let mut b = a;
+    b.as_mut_slice()[0] = -1.0;
+    assert_eq!(b.as_mut_slice().len(), 2);
+    assert_eq!(b.get(0), -1.0);
+    assert_ne!(a, b);
+}
+
+#[test]
+fn robot_clamps_and_checks_limits() {
+    let robot = testing::robot(1, 3); // limits ±2
+    assert_eq!(robot.clamp(&q(&[3.0, -3.0, 1.0])), q(&[2.0, -2.0, 1.0]));
+    assert_eq!(
+        robot.clamp(&q(&[f32::NAN, 0.5, 0.5])),
+        q(&[-2.0, 0.5, 0.5]),
+        "NaN to the lower limit"
+    );
+    assert_eq!(
+        robot.clamp(&q(&[1.0])),
+        q(&[1.0, -2.0, -2.0]),
+        "missing values: lower limit"
+    );
+    assert_eq!(
+        robot.clamp(&q(&[1.0, 1.0, 1.0, 1.0])),
+        q(&[1.0; 3]),
+        "extra values dropped"
+    );
+    assert!(robot.within_limits(&q(&[2.0, -2.0, 0.0])));
+    assert!(!robot.within_limits(&q(&[2.01, 0.0, 0.0])));
+    assert!(!robot.within_limits(&q(&[0.0, 0.0])));
+    assert!(!robot.within_limits(&q(&[0.0, f32::NAN, 0.0])));
+    assert!(robot.within_limits(&robot.clamp(&q(&[f32::INFINITY, f32::NEG_INFINITY]))));
+}
+
+#[test]
+fn robot_new_validates_the_description() {
+    let modules: Vec<Module> = testing::robot(1, 3).modules().to_vec();
+    let arm = |first, len| Arm {
+        mount: Pose::identity(),
+        first,
+        len,
+    };
+    assert!(Robot::new(&modules, &[arm(0, 3)], 1).is_ok());
+    assert!(Robot::new(&modules, &[arm(0, 1), arm(1, 2)], 1).is_ok());
+    for arms in [
+        &[arm(0, 2)][..],
+        &[arm(1, 2)],
+        &[arm(0, 1), arm(2, 1)],
+        &[arm(0, 0), arm(0, 3)],
+        &[],
+    ] {
+        assert_eq!(
+            Robot::new(&modules, arms, 1),
+            Err(RobotError::ArmsDoNotCoverModules),
+            "{arms:?}"
+        );
+    }
+    assert_eq!(
+        Robot::new(&modules, &[arm(0, 1), arm(1, 1), arm(2, 1)], 1),
+        Err(RobotError::TooManyArms)
+    );
+    let many: Vec<Module> = (0..MAX_MODULES + 1).map(|_| modules[0].clone()).collect();
+    assert_eq!(
+        Robot::new(&many, &[arm(0, 17)], 1),
+        Err(RobotError::TooManyModules)
+    );
+    let mut bad = modules.clone();
+    bad[2].joint.lower = 3.0;
+    assert_eq!(
+        Robot::new(&bad, &[arm(0, 3)], 1),
+        Err(RobotError::BadJoint { module: 2 })
+    );
+    let mut bad = modules.clone();
+    bad[1].joint.accuracy = f32::NAN;
+    assert_eq!(
+        Robot::new(&bad, &[arm(0, 3)], 1),
+        Err(RobotError::BadJoint { module: 1 })
+    );
+    let mut bad = modules;
+    bad[0].joint.max_velocity = -1.0;
+    assert_eq!(
+        Robot::new(&bad, &[arm(0, 3)], 1),
+        Err(RobotError::BadJoint { module: 0 })
+    );
+}
+
+#[test]
+fn models_and_axes() {
+    let robot = testing::robot(1, 3);
+    let nominal = Model::nominal(&robot);
+    assert_eq!(nominal.len(), 3);
+    assert_eq!(
+        nominal.slot(2),
+        Some(Slot {
+            module: 2,
+            axis: Axis::Z
+        })
+    );
+    assert_eq!(nominal.slot(3), None);
+    let mut model = nominal;
+    model.slots_mut()[0].axis = Axis::X;
+    model.slots_mut().swap(1, 2);
+    assert_eq!(std::format!("{model}"), "[0x 2z 1z]");
+    assert_eq!(Model::from_slots(model.slots()), Some(model));
+    assert!(
+        Model::from_slots(
+            &[Slot {
+                module: 0,
+                axis: Axis::Z
+            }; MAX_MODULES + 1]
+        )
+        .is_none()
+    );
+    for (i, axis) in Axis::ALL.iter().enumerate() {
+        assert_eq!(Axis::from_index(i), Some(*axis));
+        assert_eq!(axis.index(), i);
+    }
+    assert_eq!(Axis::from_index(3), None);
+    let joint = robot.modules()[0].joint;
+    assert_eq!(joint.clamp(f32::NAN), joint.lower);
+    assert_eq!(joint.clamp(9.0), joint.upper);
+}
