@@ -200,7 +200,7 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
         truth: Option<Model>,
     ) -> Result<Self, Error> {
         let population = params.population;
-        let per_family = params.evolution.children_per_parent + 1;
+        let per_family = params.evolution.children_per_parent.saturating_add(1);
         if population == 0 || population > P || !population.is_multiple_of(per_family) {
             return Err(Error::PopulationSize {
                 population,
@@ -215,7 +215,8 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
             });
         }
         let children = population - population / per_family;
-        let needed = population + children * (params.max_iterations.max(1) as usize - 1);
+        let later = (params.max_iterations.max(1) - 1) as usize;
+        let needed = children.saturating_mul(later).saturating_add(population);
         if needed > B {
             return Err(Error::BankTooSmall {
                 needed,
@@ -321,8 +322,8 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
         }
         self.population.record(collided, &selection.predicted);
         self.q0 = self.robot.clamp(reading);
-        self.tests += 1;
-        self.collisions += u32::from(collided);
+        self.tests = self.tests.saturating_add(1);
+        self.collisions = self.collisions.saturating_add(u32::from(collided));
         self.test_in_iteration += 1;
         self.state = State::Ready;
         if self.test_in_iteration < self.params.tests_per_iteration {
@@ -357,7 +358,8 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
             self.state = State::Finished(reason);
             return Some(end);
         }
-        let parents = self.params.population / (self.params.evolution.children_per_parent + 1);
+        let parents =
+            self.params.population / self.params.evolution.children_per_parent.saturating_add(1);
         evolve(
             &self.space,
             &mut self.population,
@@ -383,7 +385,7 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
         let rank = self.population.ranks().get(slot).copied();
         self.leader = match (unique && clean, rank, self.leader) {
             (true, Some(rank), Some((leader, tests))) if leader == rank => {
-                Some((rank, tests + self.test_in_iteration))
+                Some((rank, tests.saturating_add(self.test_in_iteration)))
             }
             (true, Some(rank), _) => Some((rank, self.test_in_iteration)),
             _ => None,
@@ -506,3 +508,4 @@ fn check_params(params: &Params) -> Result<(), Error> {
         None => Ok(()),
     }
 }
+
