@@ -376,13 +376,16 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
 
     fn update_confidence(&mut self, slot: usize) {
         let error = self.population.error();
+        let ranks = self.population.ranks();
         let h = error.get(slot).copied().unwrap_or(f32::INFINITY);
+        let rank = ranks.get(slot).copied();
+        // Unique as a model: a re-examined copy of it is no rival.
         let unique = error
             .iter()
+            .zip(ranks)
             .enumerate()
-            .all(|(i, &other)| i == slot || other > h);
+            .all(|(i, (&other, &r))| i == slot || Some(r) == rank || other > h);
         let clean = self.population.misses().get(slot) == Some(&0);
-        let rank = self.population.ranks().get(slot).copied();
         self.leader = match (unique && clean, rank, self.leader) {
             (true, Some(rank), Some((leader, tests))) if leader == rank => {
                 Some((rank, tests.saturating_add(self.test_in_iteration)))
