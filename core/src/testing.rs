@@ -66,6 +66,41 @@ pub fn world() -> World {
     .unwrap()
 }
 
+/// An upright arm of four straight modules (0.15, 0.2, 0.25 and 0.3 m,
+/// radius 0.04, joints about X, Y, X, Y, limits ±2 rad, Δq = 0.01) standing
+/// on (0, 0, 0.2). Unlike [`robot`], whose links fold back toward its base,
+/// it reaches out: with [`arm4_world`] about 8 % of joint vectors within
+/// ±0.5 rad of zero touch something, for each of the 24 orders.
+pub fn arm4() -> Robot {
+    let modules: std::vec::Vec<Module> = [0.15, 0.2, 0.25, 0.3]
+        .iter()
+        .zip([Axis::X, Axis::Y, Axis::X, Axis::Y])
+        .map(|(&length, axis)| {
+            let mut module = straight_module(length, 0.04, axis, 0.01);
+            module.joint.lower = -2.0;
+            module.joint.upper = 2.0;
+            module
+        })
+        .collect();
+    let arm = Arm {
+        mount: Pose::translation(0.0, 0.0, 0.2),
+        first: 0,
+        len: 4,
+    };
+    Robot::new(&modules, &[arm], 1).unwrap()
+}
+
+/// A floor and two walls, at x = 0.45 and y = -0.45, around [`arm4`]; every
+/// order is free at q = 0.
+pub fn arm4_world() -> World {
+    World::new(&[
+        Shape::HalfSpace(HalfSpace::new(Vector::z(), 0.0).unwrap()),
+        Shape::HalfSpace(HalfSpace::new(-Vector::x(), -0.45).unwrap()),
+        Shape::HalfSpace(HalfSpace::new(Vector::y(), -0.45).unwrap()),
+    ])
+    .unwrap()
+}
+
 /// [`robot`] with every encoder accuracy set to `accuracy`.
 pub fn robot_with_accuracy(arms: usize, n: usize, accuracy: f32) -> Robot {
     let base = robot(arms, n);
