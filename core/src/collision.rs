@@ -209,8 +209,9 @@ mod tests {
         assert!(!check(&crossing, &empty(), &[0.0, 0.0, 0.0]));
         // Arm 0's link 1 turned to -y at z = 0.3 passes under arm 1 (z from 0.4)
         // clear; arm 1 pointing down to z = 0.1 crosses it.
-        assert!(!check(&crossing, &empty(), &[0.0, 1.5708, 0.0]));
-        assert!(check(&crossing, &empty(), &[0.0, 1.5708, 3.1]));
+        let right = core::f32::consts::FRAC_PI_2;
+        assert!(!check(&crossing, &empty(), &[0.0, right, 0.0]));
+        assert!(check(&crossing, &empty(), &[0.0, right, 3.0]));
     }
 
     #[test]

@@ -746,7 +746,8 @@ mod tests {
     #[test]
     fn new_validates_the_parameters() {
         let ok = params();
-        let truth = Some(truth(1));
+        let model = truth(1);
+        let truth = Some(model);
         assert!(new_small(ok, start(), truth).is_ok());
         let with = |change: &dyn Fn(&mut Params)| {
             let mut p = ok;
@@ -810,7 +811,7 @@ mod tests {
         parameter(&|p| p.evolution.max_redraws = 0, "max_redraws");
 
         // The truth must be a model of the space.
-        let mut turned = truth.unwrap();
+        let mut turned = model;
         turned.slots_mut()[0].axis = Axis::Z;
         assert_eq!(
             new_small(ok, start(), Some(turned)).err(),
