@@ -29,7 +29,10 @@ pub struct EvolutionStats {
 /// One generation: choose `parents` (μ) parents (the fittest, then μ − 1 by
 /// deterministic tournament, none twice), give each λ/μ children not in the
 /// bank, and replace the population with parents then children, all with
-/// h = 0. The population keeps its size. The caller makes sure the bank has
+/// h = 0. The population keeps its size when it is
+/// `parents · (1 + children_per_parent)`, as the identifier ensures; a
+/// smaller one keeps its size by giving the last parents fewer children, a
+/// larger one shrinks to that product. The caller makes sure the bank has
 /// room for λ more ranks.
 ///
 /// Slot order of the result (the tie-break of the next iteration): the

@@ -265,6 +265,28 @@ fn exhausted_space_re_examines_and_keeps_the_size() {
 }
 
 #[test]
+fn sizes_other_than_mu_times_one_plus_lambda_over_mu() {
+    let robot = testing::robot(2, 5);
+    let space = OrderSpace::new(&robot).unwrap();
+    for (size, expected) in [(20, 20), (30, 30), (31, 30)] {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(size as u64);
+        let mut bank: ModelBank<B> = ModelBank::new();
+        let mut population: Population<32> = seeded(&space, size, &mut rng, &mut bank);
+        let mut stats = EvolutionStats::default();
+        evolve(
+            &space,
+            &mut population,
+            &mut bank,
+            MU,
+            &params(3),
+            &mut rng,
+            &mut stats,
+        );
+        assert_eq!(population.len(), expected, "size {size}");
+    }
+}
+
+#[test]
 fn evolve_leaves_an_empty_population_alone() {
     let robot = testing::robot(1, 3);
     let space = OrderSpace::new(&robot).unwrap();
