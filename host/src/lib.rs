@@ -4,5 +4,7 @@
 
 pub mod cli;
 pub mod config;
+pub mod experiment;
+pub mod plot;
 pub mod simulate;
 pub mod space;

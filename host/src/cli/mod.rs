@@ -1,5 +1,6 @@
 //! The command line: `simulate`, `experiment` and `identify`.
 
+mod experiment;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -18,6 +19,9 @@ enum Command {
     /// Run seeded trials in process against a simulated robot and print a
     /// Table II row.
     Simulate(simulate::Args),
+    /// Run a paper's table of configurations and set the results beside the
+    /// paper's: CSV, JSON, markdown and SVG figures.
+    Experiment(experiment::Args),
 }
 
 /// An error for the user: printed as `error: ...`, exit status 1.
@@ -27,6 +31,7 @@ impl Cli {
     pub fn run(self) -> Result<(), CliError> {
         match self.command {
             Command::Simulate(args) => simulate::run(args),
+            Command::Experiment(args) => experiment::run(args),
         }
     }
 }
