@@ -2,9 +2,11 @@
 //! drivers of the command-line tool. The algorithm itself lives in
 //! `bodyschema-core`; everything here feeds it.
 
+pub mod bus;
 pub mod cli;
 pub mod config;
 pub mod experiment;
+pub mod log;
 pub mod plot;
 pub mod simulate;
 pub mod space;
