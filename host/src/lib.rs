@@ -8,5 +8,6 @@ pub mod config;
 pub mod experiment;
 pub mod log;
 pub mod plot;
+pub mod robot;
 pub mod simulate;
 pub mod space;

@@ -1,6 +1,7 @@
 //! The command line: `simulate`, `experiment` and `identify`.
 
 mod experiment;
+mod identify;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -22,6 +23,9 @@ enum Command {
     /// Run a paper's table of configurations and set the results beside the
     /// paper's: CSV, JSON, markdown and SVG figures.
     Experiment(experiment::Args),
+    /// Identify the robot on a CAN bus: discover the modules, stream the
+    /// identifier's tests as setpoints, print the model.
+    Identify(identify::Args),
 }
 
 /// An error for the user: printed as `error: ...`, exit status 1.
@@ -32,6 +36,7 @@ impl Cli {
         match self.command {
             Command::Simulate(args) => simulate::run(args),
             Command::Experiment(args) => experiment::run(args),
+            Command::Identify(args) => identify::run(args),
         }
     }
 }

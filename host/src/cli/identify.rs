@@ -1,0 +1,228 @@
+//! `bodyschema identify`: identify the robot on a CAN bus.
+
+use super::{CliError, progress_bar};
+use crate::bus::SocketCan;
+use crate::bus::timing::SpeedFactor;
+use crate::config::{Problem, SpaceName};
+use crate::log::CandumpWriter;
+use crate::robot::identify::describe_model;
+use crate::robot::{BusOverrides, FrameLog, IdentifyOptions, IdentifyReport, Progress, identify};
+use std::io::{BufWriter, Write};
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    /// SocketCAN interface the modules are on, e.g. can0 or vcan0.
+    #[arg(long)]
+    iface: String,
+    /// Problem file, or `embedded:NAME` for a shipped config.
+    #[arg(long)]
+    config: String,
+    /// Write every frame sent and received here, in candump -L format.
+    #[arg(long)]
+    log: Option<PathBuf>,
+    /// Write the result as JSON here.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    /// Seed of the identifier [default: the config's simulation.seed].
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Speed factor of the modules' clocks (1 for real hardware; the same
+    /// as bodyschema-sim's --speed).
+    #[arg(long, default_value = "1")]
+    speed: SpeedFactor,
+    /// Setpoints per second per module [default: the config's bus.control_rate].
+    #[arg(long)]
+    rate: Option<f64>,
+    /// Fraction of each joint's velocity limit to move at [default: bus.speed_fraction].
+    #[arg(long)]
+    speed_fraction: Option<f64>,
+    /// Seconds to wait for every module's heartbeat [default: bus.discovery_timeout].
+    #[arg(long)]
+    discovery_timeout: Option<f64>,
+    /// Seconds a module may take to answer a setpoint [default: bus.reply_timeout].
+    #[arg(long)]
+    reply_timeout: Option<f64>,
+}
+
+pub fn run(args: Args) -> Result<(), CliError> {
+    let problem = Problem::load(&args.config)?;
+    let bus = SocketCan::open(&args.iface)?;
+    let interrupt = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&interrupt);
+    ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))
+        .map_err(|e| format!("cannot install the Ctrl-C handler: {e}"))?;
+    let log: Option<FrameLog> = match &args.log {
+        Some(path) => {
+            let file = std::fs::File::create(path)
+                .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
+            let out: Box<dyn Write + Send> = Box::new(BufWriter::new(file));
+            Some(CandumpWriter::new(out, &args.iface))
+        }
+        None => None,
+    };
+    let max_tests = u64::from(problem.algorithm.max_iterations)
+        * u64::from(problem.algorithm.tests_per_iteration);
+    let bar = progress_bar(max_tests, &problem.name());
+    let progress_bar = bar.clone();
+    let options = IdentifyOptions {
+        speed: args.speed,
+        overrides: BusOverrides {
+            control_rate: args.rate,
+            speed_fraction: args.speed_fraction,
+            discovery_timeout: args.discovery_timeout,
+            reply_timeout: args.reply_timeout,
+        },
+        seed: args.seed,
+        interrupt,
+        log,
+        progress: Some(Box::new(move |p: &Progress| {
+            progress_bar.set_position(u64::from(p.tests));
+            if let Some(model) = p.fittest {
+                progress_bar.set_message(format!("iteration {} fittest {model}", p.iteration));
+            }
+        })),
+    };
+    eprintln!(
+        "identify: {} on {}: waiting for {} modules",
+        problem.name(),
+        args.iface,
+        problem.setup.robot.module_count()
+    );
+    let result = identify(&problem, Box::new(bus), options);
+    bar.finish_and_clear();
+    let report = result?;
+    print_report(&problem, &args, &report);
+    if let Some(path) = &args.json {
+        std::fs::write(
+            path,
+            serde_json::to_string_pretty(&to_json(&problem, &report))? + "\n",
+        )
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    if let Some(e) = &report.session.log_error {
+        return Err(format!("the frame log could not be written: {e}").into());
+    }
+    Ok(())
+}
+
+fn print_report(problem: &Problem, args: &Args, report: &IdentifyReport) {
+    let d = &report.discovery;
+    let nodes: Vec<String> = d
+        .heartbeats
+        .iter()
+        .map(|h| h.node.get().to_string())
+        .collect();
+    println!(
+        "identify: {} on {}: {} modules found (nodes {}) in {:.2} s",
+        problem.name(),
+        args.iface,
+        d.heartbeats.len(),
+        nodes.join(","),
+        d.waited.as_secs_f64()
+    );
+    let start: Vec<String> = report
+        .start
+        .as_slice()
+        .iter()
+        .map(|q| format!("{q:.4}"))
+        .collect();
+    println!("start: [{}]", start.join(" "));
+    println!("model: {}", report.model);
+    let with_axes = problem.space_name == SpaceName::Axes;
+    for line in describe_model(problem, &report.model, with_axes) {
+        println!("chain: {line}");
+    }
+    let o = &report.outcome;
+    match o.confident {
+        Some((iteration, _)) if report.confident => println!(
+            "stop rule: confident, fired at iteration {iteration} after {} tests",
+            o.tests
+        ),
+        _ => println!(
+            "stop rule: confident, did not fire: stopped at the iteration limit ({}); the model is the fittest, unconfirmed",
+            o.iterations
+        ),
+    }
+    println!(
+        "tests {}, collisions {}, iterations {}, test length {:.2}, mean time per test {:.4} s",
+        o.tests,
+        o.collisions,
+        o.iterations,
+        report.test_length,
+        report.mean_test_time().as_secs_f64()
+    );
+    let s = &report.session.stats;
+    println!(
+        "frames: sent {}, received {}, invalid {}, from unknown nodes {}; {:.0} frames/s; {} control periods; wall {:.2} s",
+        s.frames_sent,
+        s.frames_received,
+        s.invalid_total(),
+        s.unknown_node,
+        report.frame_rate(),
+        report.control_periods,
+        report.wall.as_secs_f64()
+    );
+    if let Some(path) = &args.log {
+        println!(
+            "log: {} ({} lines)",
+            path.display(),
+            report.session.log_lines
+        );
+    }
+}
+
+const AXES: [&str; 3] = ["x", "y", "z"];
+
+/// The JSON record of `identify --json`.
+pub fn to_json(problem: &Problem, report: &IdentifyReport) -> serde_json::Value {
+    let setup = &problem.setup;
+    let positions: Vec<serde_json::Value> = report
+        .model
+        .slots()
+        .iter()
+        .enumerate()
+        .map(|(position, slot)| {
+            serde_json::json!({
+                "position": position,
+                "module": slot.module,
+                "name": setup.module_names.get(usize::from(slot.module)),
+                "axis": AXES.get(slot.axis.index()),
+            })
+        })
+        .collect();
+    let o = &report.outcome;
+    let s = &report.session.stats;
+    serde_json::json!({
+        "config": problem.name(),
+        "space": format!("{:?}", problem.space_name).to_lowercase(),
+        "model": report.model.to_string(),
+        "positions": positions,
+        "chain": describe_model(problem, &report.model, problem.space_name == SpaceName::Axes),
+        "tests": o.tests,
+        "collisions": o.collisions,
+        "iterations": o.iterations,
+        "models_examined": o.models_examined,
+        "stop_rule": "confident",
+        "stop_rule_fired": report.confident,
+        "stop_reason": format!("{:?}", o.reason),
+        "seed": report.seed,
+        "start": report.start.as_slice(),
+        "test_length": report.test_length,
+        "mean_test_s": report.mean_test_time().as_secs_f64(),
+        "control_periods": report.control_periods,
+        "wall_s": report.wall.as_secs_f64(),
+        "frames_sent": s.frames_sent,
+        "frames_received": s.frames_received,
+        "frame_rate": report.frame_rate(),
+        "setpoints": s.setpoints,
+        "setpoints_clamped": s.clamped,
+        "invalid_frames": s.invalid_total(),
+        "invalid_by_kind": s.invalid,
+        "unknown_node_frames": s.unknown_node,
+        "stale_replies": s.stale_replies,
+        "foreign_commands": s.foreign_commands,
+    })
+}

@@ -1,0 +1,167 @@
+//! What the robot driver needs to know, from a problem file's `[bus]`
+//! section, its robot, and command-line overrides.
+
+use crate::bus::timing::{Floor, SpeedFactor};
+use crate::config::Problem;
+use bodyschema_core::kinematics::JointKind;
+use bodyschema_core::wire::{self, ModuleKind, NodeId};
+use std::time::Duration;
+
+/// One module as the driver addresses it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModuleSpec {
+    pub node: NodeId,
+    pub name: String,
+    pub kind: ModuleKind,
+    /// Joint limits in wire units (µrad or µm), rounded inwards so that a
+    /// clamped setpoint never lies outside the configured `f32` limits.
+    pub lower: i32,
+    pub upper: i32,
+    /// The speed the host moves this joint at: `speed_fraction` × its
+    /// velocity limit, in rad/s or m/s (robot time).
+    pub speed: f64,
+    /// The same as the setpoint's speed-limit field (mrad/s or mm/s).
+    pub speed_limit: u16,
+}
+
+/// Command-line overrides of the `[bus]` section.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct BusOverrides {
+    pub control_rate: Option<f64>,
+    pub speed_fraction: Option<f64>,
+    pub discovery_timeout: Option<f64>,
+    pub reply_timeout: Option<f64>,
+}
+
+/// Everything the driver's state machine is configured with.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DriverConfig {
+    pub modules: Vec<ModuleSpec>,
+    /// Robot seconds per control period (one setpoint per module).
+    pub period: f64,
+    pub speed: SpeedFactor,
+    /// Wall time between control ticks while moving (no floor: with a large
+    /// speed factor the loop runs in lock-step with the replies).
+    pub tick_wall: Duration,
+    /// Wall time between hold ticks while the identifier computes.
+    pub keepalive_wall: Duration,
+    pub reply_timeout: Duration,
+    pub heartbeat_timeout: Duration,
+    /// Wall-clock, not scaled.
+    pub discovery_timeout: Duration,
+    /// After the last module appears, how long to listen for unexpected ones.
+    pub discovery_grace: Duration,
+    /// Control periods a move may take beyond its planned line to reach its
+    /// goal before the driver gives up.
+    pub settle_periods: u32,
+    /// How close (wire units) a reading must be to its goal.
+    pub tolerance: i32,
+}
+
+/// A joint limit in wire units, rounded inwards (`round_up` for a lower
+/// limit), so that a setpoint clamped to it lies within the `f32` limit.
+/// `None` if it does not fit an `i32`.
+pub fn limit_micro(value: f32, round_up: bool) -> Option<i32> {
+    let scaled = f64::from(value) * wire::POSITION_SCALE;
+    let rounded = if round_up {
+        scaled.ceil()
+    } else {
+        scaled.floor()
+    };
+    (rounded.is_finite() && rounded >= f64::from(i32::MIN) && rounded <= f64::from(i32::MAX))
+        .then_some(rounded as i32)
+}
+
+impl DriverConfig {
+    /// From a loaded problem; on error, a message naming the key.
+    pub fn new(
+        problem: &Problem,
+        speed: SpeedFactor,
+        overrides: &BusOverrides,
+    ) -> Result<DriverConfig, String> {
+        let mut bus = problem.bus.clone();
+        bus.control_rate = overrides.control_rate.unwrap_or(bus.control_rate);
+        bus.speed_fraction = overrides.speed_fraction.unwrap_or(bus.speed_fraction);
+        bus.discovery_timeout = overrides.discovery_timeout.unwrap_or(bus.discovery_timeout);
+        bus.reply_timeout = overrides.reply_timeout.unwrap_or(bus.reply_timeout);
+        let robot = &problem.setup.robot;
+        bus.validate(robot.module_count())
+            .map_err(|(key, message)| {
+                format!(
+                    "{} (with the command-line overrides): key `{key}`: {message}",
+                    problem.source
+                )
+            })?;
+        let mut modules = Vec::new();
+        for ((index, module), raw) in robot
+            .modules()
+            .iter()
+            .enumerate()
+            .zip(bus.node_ids(robot.module_count()))
+        {
+            let name = problem
+                .setup
+                .module_names
+                .get(index)
+                .cloned()
+                .unwrap_or_else(|| format!("module {index}"));
+            let node = NodeId::new(raw).ok_or_else(|| format!("bad node id {raw}"))?;
+            let joint = &module.joint;
+            let bad_limits =
+                || format!("{name}: joint limits do not fit the wire's i32 micro-units");
+            let lower = limit_micro(joint.lower, true).ok_or_else(bad_limits)?;
+            let upper = limit_micro(joint.upper, false).ok_or_else(bad_limits)?;
+            let speed = f64::from(joint.max_velocity) * bus.speed_fraction;
+            if speed.is_nan() || speed <= 0.0 {
+                return Err(format!(
+                    "{name}: the joint's velocity limit is 0: it cannot move"
+                ));
+            }
+            let speed_limit = wire::speed_to_milli(speed as f32)
+                .map_err(|e| format!("{name}: speed limit: {e}"))?;
+            modules.push(ModuleSpec {
+                node,
+                name,
+                kind: match joint.kind {
+                    JointKind::Revolute => ModuleKind::Revolute,
+                    JointKind::Prismatic => ModuleKind::Prismatic,
+                },
+                lower,
+                upper,
+                speed,
+                speed_limit,
+            });
+        }
+        let period = 1.0 / bus.control_rate;
+        let heartbeat = f64::from(wire::HEARTBEAT_PERIOD_MS) / 1000.0;
+        Ok(DriverConfig {
+            modules,
+            period,
+            speed,
+            tick_wall: speed.wall(period, Floor::None),
+            keepalive_wall: speed.wall(period, Floor::Keepalive),
+            reply_timeout: speed.wall(bus.reply_timeout, Floor::Timeout),
+            heartbeat_timeout: speed.wall(bus.heartbeat_timeout, Floor::Timeout),
+            discovery_timeout: Duration::from_secs_f64(bus.discovery_timeout),
+            discovery_grace: speed
+                .wall(1.5 * heartbeat, Floor::Period)
+                .max(Duration::from_millis(20)),
+            // Two seconds of robot time.
+            settle_periods: (2.0 * bus.control_rate).ceil().max(10.0) as u32,
+            tolerance: 2,
+        })
+    }
+
+    /// The module index of `node`.
+    pub fn index_of(&self, node: NodeId) -> Option<usize> {
+        self.modules.iter().position(|m| m.node == node)
+    }
+
+    /// `node (name)` for messages.
+    pub fn label(&self, index: usize) -> String {
+        match self.modules.get(index) {
+            Some(m) => format!("node {} ({})", m.node.get(), m.name),
+            None => format!("module {index}"),
+        }
+    }
+}
