@@ -1,0 +1,577 @@
+//! Every module of the chain on one bus: the nodes, and the core's plant
+//! that tells whether the true robot touches anything.
+//!
+//! [`Simulator`] is sans I/O: [`Simulator::handle_frame`] takes a received
+//! frame, [`Simulator::poll`] runs heartbeats and watchdogs, and both append
+//! the frames to send.
+//!
+//! The physics advances one control period at a time, for all joints
+//! together. The host sends every module one setpoint per period, all with
+//! the same sequence number; the simulator collects them (a *batch*) and,
+//! once every module has its setpoint, moves all joints at once along the
+//! straight segment from their readings to their new per-period targets,
+//! checking contact in steps no larger than the plant increment. A step
+//! that would touch is not taken: the whole robot stops at the last free
+//! point, as a contact stops a real arm, and every module that was moving
+//! latches its collision flag; the true robot never rests in contact. Then
+//! it answers every setpoint of the batch, in node order. Moving the joints
+//! together (rather than one module after the other) makes the path the
+//! true straight line, so the back-off retraces the way in exactly.
+//!
+//! A batch also ends, incomplete, when a module gets a second setpoint or
+//! one with another sequence number, or [`BATCH_TIMEOUT`] after its first
+//! setpoint: a host that addresses one module alone (or `cansend`) still
+//! gets its replies.
+
+use crate::node::{Contact, Encoder, Node, NodeConfig};
+use bodyschema::bus::Frame;
+use bodyschema::bus::timing::{Floor, SpeedFactor};
+use bodyschema::config::Problem;
+use bodyschema::robot::config::limit_micro;
+use bodyschema::robot::driver::error_kind;
+use bodyschema_core::kinematics::{JointKind, JointVector, Model};
+use bodyschema_core::plant::Plant;
+use bodyschema_core::wire::{
+    self, FirmwareVersion, Heartbeat, Info, Message, ModuleKind, NodeId, NodeState, Setpoint,
+    State, Target,
+};
+use rand_core::{Rng, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
+
+/// How to run the simulator, besides the problem and the truth.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimOptions {
+    pub speed: SpeedFactor,
+    /// Setpoints per second the modules assume; omitted: `bus.control_rate`.
+    pub rate: Option<f64>,
+    /// Seed of the encoder errors.
+    pub seed: u64,
+    /// Fault injection: this node falls silent after answering this many
+    /// setpoints (it still receives and obeys).
+    pub mute_after: Option<(u8, u64)>,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions {
+            speed: SpeedFactor::REAL_TIME,
+            rate: None,
+            seed: 1,
+            mute_after: None,
+        }
+    }
+}
+
+/// Frame counters of the whole simulator.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct SimStats {
+    pub frames_received: u64,
+    pub frames_sent: u64,
+    /// Frames that are not messages of the protocol, by error kind.
+    pub invalid: BTreeMap<&'static str, u64>,
+    /// Valid frames not for any of the nodes (other nodes' setpoints,
+    /// module frames).
+    pub ignored: u64,
+}
+
+/// A node's state at the end, for reports and tests.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NodeSummary {
+    pub node: NodeId,
+    pub name: String,
+    pub state: NodeState,
+    pub faults: wire::Faults,
+    pub collision: bool,
+    pub reading: f64,
+    pub true_position: f64,
+    pub record: crate::node::NodeRecord,
+}
+
+/// The simulator at the end.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimReport {
+    pub truth: Model,
+    pub nodes: Vec<NodeSummary>,
+    pub stats: SimStats,
+}
+
+/// The emulated modules. See the module documentation.
+#[derive(Debug)]
+pub struct Simulator {
+    nodes: Vec<Node>,
+    plant: Plant,
+    truth: Model,
+    /// True joint positions of all modules, module order.
+    q_true: JointVector,
+    period: f64,
+    increment: f64,
+    heartbeat_wall: Duration,
+    watchdog_wall: Duration,
+    mute_after: Option<(u8, u64)>,
+    stats: SimStats,
+    /// The setpoints of the current control period, per node.
+    batch: Vec<Option<Setpoint>>,
+    /// When the current batch got its first setpoint.
+    batch_since: Option<Instant>,
+}
+
+/// Longest a control period waits for the setpoints of all modules.
+pub const BATCH_TIMEOUT: Duration = Duration::from_millis(50);
+
+impl Simulator {
+    /// The modules of `problem` at its start configuration, with `truth` as
+    /// the true model. Errors: the truth is not in the space or touches
+    /// something at the start, or the `[bus]` section is invalid.
+    pub fn new(
+        problem: &Problem,
+        truth: Model,
+        options: &SimOptions,
+        now: Instant,
+    ) -> Result<Simulator, String> {
+        use bodyschema_core::space::ModelSpace;
+        let setup = &problem.setup;
+        if problem.space.rank(&truth).is_none() {
+            return Err(format!(
+                "the truth {truth} is not a model of {}'s {:?} space",
+                problem.name(),
+                problem.space_name
+            )
+            .to_lowercase());
+        }
+        let plant = Plant::new(
+            setup.robot.clone(),
+            setup.world.clone(),
+            truth,
+            setup.start,
+            problem.simulation.plant_increment,
+            problem.sensor_pdf(),
+            options.seed,
+        )
+        .map_err(|e| format!("the truth {truth}: {e}"))?;
+        let mut bus = problem.bus.clone();
+        if let Some(rate) = options.rate {
+            bus.control_rate = rate;
+        }
+        let modules = setup.robot.module_count();
+        bus.validate(modules)
+            .map_err(|(key, message)| format!("{}: key `{key}`: {message}", problem.source))?;
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(options.seed ^ 0x5eed_e4c0_de00_0000);
+        let mut nodes = Vec::with_capacity(modules);
+        for ((index, module), raw) in setup
+            .robot
+            .modules()
+            .iter()
+            .enumerate()
+            .zip(bus.node_ids(modules))
+        {
+            let joint = &module.joint;
+            let name = setup
+                .module_names
+                .get(index)
+                .cloned()
+                .unwrap_or_else(|| format!("module {index}"));
+            let node = NodeId::new(raw).ok_or_else(|| format!("bad node id {raw}"))?;
+            let (Some(lower), Some(upper)) = (
+                limit_micro(joint.lower, true),
+                limit_micro(joint.upper, false),
+            ) else {
+                return Err(format!("{name}: joint limits do not fit the wire"));
+            };
+            let config = NodeConfig {
+                node,
+                name,
+                kind: match joint.kind {
+                    JointKind::Revolute => ModuleKind::Revolute,
+                    JointKind::Prismatic => ModuleKind::Prismatic,
+                },
+                lower,
+                upper,
+                max_velocity: f64::from(joint.max_velocity),
+                serial: 0x5100_0000 | index as u32,
+            };
+            let unit =
+                |rng: &mut Xoshiro256PlusPlus| (rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+            let start = f64::from(setup.start.get(index));
+            let encoder = Encoder {
+                amplitude: f64::from(joint.accuracy),
+                wavelength: 0.5 + 1.5 * unit(&mut rng),
+                origin: start,
+            };
+            let mut node = Node::new(config, encoder, start, now);
+            node.muted = options.mute_after == Some((raw, 0));
+            nodes.push(node);
+        }
+        Ok(Simulator {
+            batch: vec![None; nodes.len()],
+            batch_since: None,
+            nodes,
+            plant,
+            truth,
+            q_true: setup.start,
+            period: 1.0 / bus.control_rate,
+            increment: f64::from(problem.simulation.plant_increment),
+            heartbeat_wall: options
+                .speed
+                .wall(f64::from(wire::HEARTBEAT_PERIOD_MS) / 1000.0, Floor::Period),
+            watchdog_wall: options.speed.wall(bus.watchdog, Floor::Timeout),
+            mute_after: options.mute_after,
+            stats: SimStats::default(),
+        })
+    }
+
+    pub fn truth(&self) -> &Model {
+        &self.truth
+    }
+
+    pub fn nodes(&self) -> &[Node] {
+        &self.nodes
+    }
+
+    pub fn stats(&self) -> &SimStats {
+        &self.stats
+    }
+
+    /// The state of every node and the counters.
+    pub fn report(&self) -> SimReport {
+        SimReport {
+            truth: self.truth,
+            nodes: self
+                .nodes
+                .iter()
+                .map(|n| NodeSummary {
+                    node: n.config.node,
+                    name: n.config.name.clone(),
+                    state: n.state,
+                    faults: n.faults,
+                    collision: n.collision(),
+                    reading: n.reading,
+                    true_position: n.true_position(),
+                    record: n.record.clone(),
+                })
+                .collect(),
+            stats: self.stats.clone(),
+        }
+    }
+
+    fn emit(&mut self, index: usize, message: Message, out: &mut Vec<Frame>) {
+        let Some(node) = self.nodes.get_mut(index) else {
+            return;
+        };
+        if node.muted {
+            return;
+        }
+        match message {
+            Message::State(_) => node.record.replies += 1,
+            Message::Heartbeat(_) => node.record.heartbeats += 1,
+            _ => {}
+        }
+        if let Ok(frame) = message.encode::<Frame>() {
+            self.stats.frames_sent += 1;
+            out.push(frame);
+        }
+    }
+
+    fn indices(&self, target: Target) -> Vec<usize> {
+        (0..self.nodes.len())
+            .filter(|&i| {
+                self.nodes
+                    .get(i)
+                    .is_some_and(|n| target.includes(n.config.node))
+            })
+            .collect()
+    }
+
+    /// Takes one received frame; appends the replies to `out`.
+    pub fn handle_frame(&mut self, now: Instant, frame: &Frame, out: &mut Vec<Frame>) {
+        self.stats.frames_received += 1;
+        let message = match Message::decode(frame) {
+            Ok(message) => message,
+            Err(error) => {
+                *self.stats.invalid.entry(error_kind(&error)).or_insert(0) += 1;
+                return;
+            }
+        };
+        match message {
+            Message::EmergencyStop => {
+                for node in &mut self.nodes {
+                    node.emergency_stop();
+                }
+            }
+            Message::ClearFault { target } => {
+                let indices = self.indices(target);
+                if indices.is_empty() {
+                    self.stats.ignored += 1;
+                }
+                for i in indices {
+                    if let Some(node) = self.nodes.get_mut(i) {
+                        node.clear_fault();
+                    }
+                }
+            }
+            Message::InfoRequest { target } => {
+                let indices = self.indices(target);
+                if indices.is_empty() {
+                    self.stats.ignored += 1;
+                }
+                for i in indices {
+                    let Some(node) = self.nodes.get(i) else {
+                        continue;
+                    };
+                    if node.state == NodeState::Booting {
+                        continue;
+                    }
+                    let info = Info {
+                        node: node.config.node,
+                        serial: node.config.serial,
+                        kind: node.config.kind,
+                        protocol: wire::PROTOCOL_VERSION,
+                        firmware: firmware_version(),
+                    };
+                    self.emit(i, Message::Info(info), out);
+                }
+            }
+            Message::Setpoint(setpoint) => {
+                match self
+                    .nodes
+                    .iter()
+                    .position(|n| n.config.node == setpoint.node)
+                {
+                    Some(i) => self.collect(now, i, setpoint, out),
+                    None => self.stats.ignored += 1,
+                }
+            }
+            Message::Heartbeat(_) | Message::State(_) | Message::Info(_) => {
+                self.stats.ignored += 1;
+            }
+        }
+    }
+
+    /// Adds a setpoint to the current batch; runs the batch once every
+    /// module has one.
+    fn collect(&mut self, now: Instant, index: usize, setpoint: Setpoint, out: &mut Vec<Frame>) {
+        let Some(node) = self.nodes.get(index) else {
+            return;
+        };
+        if node.state == NodeState::Booting {
+            return;
+        }
+        let other_period = self
+            .batch
+            .iter()
+            .flatten()
+            .any(|s| s.sequence != setpoint.sequence);
+        let again = self.batch.get(index).is_some_and(Option::is_some);
+        if other_period || again {
+            self.run_batch(now, out);
+        }
+        if let Some(slot) = self.batch.get_mut(index) {
+            *slot = Some(setpoint);
+        }
+        self.batch_since.get_or_insert(now);
+        let complete = self
+            .nodes
+            .iter()
+            .zip(&self.batch)
+            .all(|(n, s)| s.is_some() || n.state == NodeState::Booting);
+        if complete {
+            self.run_batch(now, out);
+        }
+    }
+
+    /// One control period: every setpoint of the batch taken into account,
+    /// the joints moved together, one state reply per setpoint.
+    fn run_batch(&mut self, now: Instant, out: &mut Vec<Frame>) {
+        let batch = std::mem::replace(&mut self.batch, vec![None; self.nodes.len()]);
+        self.batch_since = None;
+        let period = self.period;
+        let watchdog_wall = self.watchdog_wall;
+        let mute_after = self.mute_after;
+        // Per module: where its reading goes in this period.
+        let mut from = Vec::with_capacity(self.nodes.len());
+        let mut to = Vec::with_capacity(self.nodes.len());
+        // The commanded targets of the modules that follow them.
+        let mut targets = vec![None; self.nodes.len()];
+        for ((node, setpoint), commanded) in self.nodes.iter_mut().zip(&batch).zip(&mut targets) {
+            from.push(node.reading);
+            let Some(setpoint) = setpoint else {
+                to.push(node.reading);
+                continue;
+            };
+            node.record.setpoints += 1;
+            if let Some((mute, after)) = mute_after
+                && mute == node.config.node.get()
+                && node.record.setpoints > after
+            {
+                node.muted = true;
+            }
+            if !node.follows_setpoints() {
+                to.push(node.reading);
+                continue;
+            }
+            node.state = NodeState::Tracking;
+            node.watchdog_at = Some(now + watchdog_wall);
+            if !(node.config.lower..=node.config.upper).contains(&setpoint.position) {
+                node.record.out_of_limits += 1;
+                node.faults |= wire::Faults::POSITION_LIMIT;
+                node.state = NodeState::Fault;
+                node.watchdog_at = None;
+                to.push(node.reading);
+                continue;
+            }
+            let mut target = f64::from(setpoint.position) / wire::POSITION_SCALE;
+            *commanded = Some(target);
+            if let Some(contact) = node.contact
+                && (target - contact.at) * contact.direction > 0.0
+            {
+                // Not further into the obstacle than where it touched.
+                target = contact.at;
+            }
+            let speed = f64::from(wire::speed_from_milli(setpoint.speed_limit))
+                .min(node.config.max_velocity);
+            let step = speed * period;
+            let reading = node.reading;
+            to.push(if (target - reading).abs() <= step {
+                target
+            } else {
+                reading + step.copysign(target - reading)
+            });
+        }
+        let touched = self.move_joints(&from, &to);
+        if !touched {
+            for (node, target) in self.nodes.iter_mut().zip(&targets) {
+                if let (Some(contact), Some(target)) = (node.contact, target)
+                    && (target - contact.at) * contact.direction <= 0.0
+                {
+                    // Commanded back into free space: the target no longer
+                    // lies beyond the contact, and nothing touches.
+                    node.contact = None;
+                }
+            }
+        }
+        for (index, setpoint) in batch.iter().enumerate() {
+            let (Some(setpoint), Some(node)) = (setpoint, self.nodes.get(index)) else {
+                continue;
+            };
+            let state = State {
+                node: node.config.node,
+                position: node.reading_micro(),
+                sequence: setpoint.sequence,
+                faults: node.faults,
+                collision: node.collision(),
+            };
+            self.emit(index, Message::State(state), out);
+        }
+    }
+
+    /// Moves every joint from `from` to `to` together along the straight
+    /// line, stopping all of them at the last free point on contact (and
+    /// latching the flag of every module that was moving). Whether it
+    /// touched.
+    fn move_joints(&mut self, from: &[f64], to: &[f64]) -> bool {
+        let largest = from
+            .iter()
+            .zip(to)
+            .map(|(a, b)| (b - a).abs())
+            .fold(0.0f64, f64::max);
+        if largest == 0.0 {
+            return false;
+        }
+        let steps = (largest / self.increment).ceil().max(1.0);
+        let mut free = 0.0;
+        let mut touched = false;
+        for j in 1..=(steps as u64) {
+            let t = j as f64 / steps;
+            self.pose_true(from, to, t);
+            if self.plant.in_contact(&self.q_true) {
+                touched = true;
+                break;
+            }
+            free = t;
+        }
+        self.pose_true(from, to, free);
+        for ((node, &a), &b) in self.nodes.iter_mut().zip(from).zip(to) {
+            let direction = (b - a).signum();
+            node.reading = a + (b - a) * free;
+            if b == a {
+                continue;
+            }
+            if touched {
+                node.record.contacts += 1;
+                node.contact = Some(Contact {
+                    direction,
+                    at: node.reading,
+                });
+            }
+        }
+        touched
+    }
+
+    /// The true joint positions a fraction `t` along the readings' line.
+    fn pose_true(&mut self, from: &[f64], to: &[f64], t: f64) {
+        for (((q, node), &a), &b) in self
+            .q_true
+            .as_mut_slice()
+            .iter_mut()
+            .zip(&self.nodes)
+            .zip(from)
+            .zip(to)
+        {
+            *q = node.encoder.true_position(a + (b - a) * t) as f32;
+        }
+    }
+
+    /// Heartbeats and watchdogs. Returns when to poll again at the latest.
+    pub fn poll(&mut self, now: Instant, out: &mut Vec<Frame>) -> Instant {
+        let mut next = now + self.heartbeat_wall;
+        if let Some(since) = self.batch_since {
+            if now >= since + BATCH_TIMEOUT {
+                self.run_batch(now, out);
+            } else {
+                next = next.min(since + BATCH_TIMEOUT);
+            }
+        }
+        for i in 0..self.nodes.len() {
+            let heartbeat_wall = self.heartbeat_wall;
+            let Some(node) = self.nodes.get_mut(i) else {
+                continue;
+            };
+            node.check_watchdog(now);
+            if now >= node.next_heartbeat {
+                let heartbeat = Heartbeat {
+                    node: node.config.node,
+                    position: node.reading_micro(),
+                    state: node.state,
+                    kind: node.config.kind,
+                    faults: node.faults,
+                    collision: node.collision(),
+                };
+                node.next_heartbeat += heartbeat_wall;
+                if node.next_heartbeat <= now {
+                    node.next_heartbeat = now + heartbeat_wall;
+                }
+                if node.state == NodeState::Booting {
+                    node.state = NodeState::Idle;
+                }
+                self.emit(i, Message::Heartbeat(heartbeat), out);
+            }
+            let Some(node) = self.nodes.get(i) else {
+                continue;
+            };
+            next = next.min(node.next_heartbeat);
+            if let Some(at) = node.watchdog_at {
+                next = next.min(at);
+            }
+        }
+        next
+    }
+}
+
+/// This crate's version as the info frame's firmware version.
+pub fn firmware_version() -> FirmwareVersion {
+    FirmwareVersion {
+        major: env!("CARGO_PKG_VERSION_MAJOR").parse().unwrap_or(0),
+        minor: env!("CARGO_PKG_VERSION_MINOR").parse().unwrap_or(0),
+    }
+}
