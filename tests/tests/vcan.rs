@@ -1,0 +1,49 @@
+//! Host ↔ simulator over a real SocketCAN vcan0, in this process, where the
+//! kernel has it (skipped, with a note, where it does not: the VM script
+//! tests/vcan-identify.sh covers those machines).
+#![allow(
+    clippy::panic,
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing
+)]
+
+use bodyschema::bus::SocketCan;
+use bodyschema::robot::identify;
+use bodyschema_sim::Simulator;
+use bodyschema_tests::{options, problem, seeded_truth, sim_options};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+#[test]
+fn arm4_order_is_identified_over_vcan0() {
+    let iface = std::env::var("BODYSCHEMA_VCAN").unwrap_or_else(|_| "vcan0".into());
+    let (Ok(mut sim_bus), Ok(host_bus)) = (SocketCan::open(&iface), SocketCan::open(&iface)) else {
+        println!("skipped: no {iface} here (the VM test tests/vcan-identify.sh covers it)");
+        return;
+    };
+    let problem = problem("arm4-order.toml");
+    let truth = seeded_truth(&problem, 1);
+    let mut sim = Simulator::new(&problem, truth, &sim_options(1), Instant::now()).unwrap();
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = Arc::clone(&stop);
+    let thread = std::thread::spawn(move || {
+        bodyschema_sim::run(&mut sim_bus, &mut sim, &flag).unwrap();
+        sim.report()
+    });
+    let result = identify(&problem, Box::new(host_bus), options());
+    stop.store(true, Ordering::Relaxed);
+    let sim = thread.join().unwrap();
+    let report = result.unwrap_or_else(|e| panic!("identify on {iface}: {e}"));
+    println!(
+        "{iface}: model {}, {} tests, {:.2} s, {:.0} frames/s, {:.2} ms per test",
+        report.model,
+        report.outcome.tests,
+        report.wall.as_secs_f64(),
+        report.frame_rate(),
+        report.mean_test_time().as_secs_f64() * 1e3
+    );
+    assert_eq!(report.model, truth);
+    assert!(sim.nodes.iter().all(|n| n.record.emergency_stops == 0));
+}

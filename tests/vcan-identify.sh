@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Real vcan: bodyschema-sim and bodyschema identify on vcan0, in Debian's
+# kernel under qemu (tests/vm/run-in-vm.sh), or directly on this host with
+# --host-if-possible when its kernel has vcan. The guest
+# (tests/vm/identify-guest.sh) checks the identified model against the
+# simulator's truth and parses the candump log back.
+#
+#   tests/vcan-identify.sh [--host-if-possible] [other run-in-vm.sh options]
+#
+# Env: SEED (default 1), SPEED (speed factor, default 1000), CARGO (cargo).
+set -euo pipefail
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$repo"
+started=$(date +%s%N)
+"${CARGO:-cargo}" build --release --quiet -p bodyschema -p bodyschema-sim
+built=$(date +%s%N)
+env_file=$(mktemp)
+trap 'rm -f "$env_file"' EXIT
+# The guest script reads SEED/SPEED; pass them through a prefix.
+{
+    echo "SEED=${SEED:-1}"
+    echo "SPEED=${SPEED:-1000}"
+    cat tests/vm/identify-guest.sh
+} >"$env_file"
+rc=0
+tests/vm/run-in-vm.sh --guest "$env_file" --log target/vm-logs/identify-guest.log \
+    --bin target/release/bodyschema --bin target/release/bodyschema-sim \
+    --file configs/arm4-order.toml:configs/arm4-order.toml --file configs/arm4.toml:configs/arm4.toml \
+    --with-can-utils --timeout 600 "$@" || rc=$?
+done=$(date +%s%N)
+echo "vcan-identify: build $(((built - started) / 1000000)) ms, run $(((done - built) / 1000000)) ms (boot to poweroff and guest)"
+if ((rc == 0)); then
+    echo "vcan-identify: 1 passed, 0 failed"
+else
+    echo "vcan-identify: 0 passed, 1 failed (see target/vm-logs/identify-guest.log)" >&2
+    exit 1
+fi
