@@ -3,24 +3,20 @@
 //!
 //! Links of modules within the robot's neighbour skip of each other on one arm
 //! are not checked (they overlap at their joints by construction). The check
-//! stops at the first contact found. Both the predictions of candidate models
-//! and the simulated true robot use this one function.
+//! stops at the first contact found. The simulated true robot uses this
+//! function; the predictions of candidate models ([`crate::predict`]) test
+//! the same pairs with the same two tests, [`touches_world`] and
+//! [`capsules_touch`], sharing the work between models.
 
 use crate::geometry::query::capsule_capsule_exact;
-use crate::kinematics::{JointMotions, Model, PosedRobot, Robot, pose_robot};
+use crate::kinematics::{JointMotions, Model, PosedCapsule, PosedRobot, Robot, pose_robot};
 use crate::world::World;
 
 /// Whether the posed robot touches an obstacle or itself.
 pub fn collides(robot: &Robot, world: &World, posed: &PosedRobot) -> bool {
     let links = posed.capsules.as_slice();
-    for link in links {
-        if world
-            .obstacles()
-            .iter()
-            .any(|obstacle| obstacle.touches(link))
-        {
-            return true;
-        }
+    if links.iter().any(|link| touches_world(world, link)) {
+        return true;
     }
     let skip = robot.neighbour_skip();
     for (i, a) in links.iter().enumerate() {
@@ -28,12 +24,29 @@ pub fn collides(robot: &Robot, world: &World, posed: &PosedRobot) -> bool {
             if a.arm == b.arm && a.position.abs_diff(b.position) <= skip {
                 continue;
             }
-            if a.bound.overlaps(&b.bound) && capsule_capsule_exact(&a.capsule, &b.capsule) {
+            if capsules_touch(a, b) {
                 return true;
             }
         }
     }
     false
+}
+
+/// Whether one link capsule touches an obstacle.
+#[inline]
+pub fn touches_world(world: &World, link: &PosedCapsule) -> bool {
+    world
+        .obstacles()
+        .iter()
+        .any(|obstacle| obstacle.touches(link))
+}
+
+/// Whether two link capsules touch: their bounding spheres first, then the
+/// exact test. `a` is the one that comes first in a [`PosedRobot`] (the
+/// exact test is not guaranteed symmetric to the last bit).
+#[inline]
+pub fn capsules_touch(a: &PosedCapsule, b: &PosedCapsule) -> bool {
+    a.bound.overlaps(&b.bound) && capsule_capsule_exact(&a.capsule, &b.capsule)
 }
 
 /// Poses `model` at `motions` into `scratch` and checks it.
