@@ -21,6 +21,7 @@ pub mod geometry;
 pub mod identify;
 pub mod kinematics;
 pub mod plant;
+pub mod predict;
 pub mod random;
 pub mod select;
 pub mod space;

@@ -6,10 +6,15 @@
 //! to the sample touches something", checked at `path_checks` evenly spaced
 //! points, the end point first (`path_checks = 1` checks only the end point,
 //! as the paper does). Ties between proposals keep the earlier one.
+//!
+//! The predictions are [`crate::predict`]'s: the verdicts of
+//! [`crate::collision::model_collides`], with the work shared between models
+//! that share arms. [`select_test`] keeps its [`Predictor`] on the stack
+//! (30 KB for μ+λ = 90; see [`POOL_CAPSULES`]).
 
-use crate::collision::model_collides;
 use crate::evolve::Population;
 use crate::kinematics::{JointMotions, JointVector, PosedRobot, Robot};
+use crate::predict::Predictor;
 use crate::random::{uniform, unit};
 use crate::world::World;
 use rand_core::Rng;
@@ -18,6 +23,9 @@ use rand_core::Rng;
 pub const MAX_SAMPLES: usize = 8;
 /// Most points checked along one sampled path.
 pub const MAX_PATH_CHECKS: usize = 8;
+/// Posed capsules a prediction keeps for the cross-arm checks (see
+/// [`crate::predict`]): 24 KB, room for 56 distinct arms of Baxter.
+pub const POOL_CAPSULES: usize = 512;
 
 /// The joint-sensor PDF about a commanded position: where the joint may
 /// really be when its encoder reads the command.
@@ -107,7 +115,9 @@ impl Proposal {
 }
 
 /// The joint motions of every checked point of every sample of a proposal,
-/// computed once and shared by all models.
+/// computed once and shared by all models. The samples differ in every
+/// joint (each draws its own sensor error), so nothing else carries over
+/// from one sample to the next.
 struct CheckPoints {
     motions: heapless::Vec<JointMotions, { MAX_SAMPLES * MAX_PATH_CHECKS }>,
     per_sample: usize,
@@ -130,24 +140,35 @@ impl CheckPoints {
         }
     }
 
-    /// `c_m` of one model: the fraction of samples whose path touches.
-    fn predict(
+    /// `c_m` of each of the predictor's members, into `out`: the fraction
+    /// of samples whose path touches. A path stops being checked for a
+    /// model at its first contact.
+    fn predict<const P: usize, const C: usize>(
         &self,
-        robot: &Robot,
-        world: &World,
-        model: &crate::kinematics::Model,
+        predictor: &mut Predictor<'_, P, C>,
         scratch: &mut PosedRobot,
-    ) -> f32 {
+        out: &mut [f32],
+    ) {
+        let members = predictor.members().len();
+        let mut hits = [0u8; P];
+        for path in self.motions.chunks(self.per_sample) {
+            let mut undecided = [false; P];
+            let undecided = undecided.get_mut(..members).unwrap_or_default();
+            undecided.fill(true);
+            for motions in path {
+                predictor.find_contacts(motions, undecided, scratch);
+                if !undecided.contains(&true) {
+                    break;
+                }
+            }
+            for (hit, &free) in hits.iter_mut().zip(undecided.iter()) {
+                *hit += u8::from(!free);
+            }
+        }
         let samples = self.motions.len() / self.per_sample;
-        let hits = self
-            .motions
-            .chunks(self.per_sample)
-            .filter(|path| {
-                path.iter()
-                    .any(|m| model_collides(robot, world, model, m, scratch))
-            })
-            .count();
-        hits as f32 / samples.max(1) as f32
+        for (value, &hit) in out.iter_mut().zip(hits.iter()) {
+            *value = f32::from(hit) / samples.max(1) as f32;
+        }
     }
 }
 
@@ -180,14 +201,12 @@ pub fn select_test<const P: usize>(
     let mut predicted: heapless::Vec<f32, P> = models.iter().map(|_| f32::NAN).collect();
     let mut best: Option<(Proposal, CheckPoints, f32)> = None;
     let mut judged = [0.0f32; P];
+    let mut predictor: Predictor<'_, P, POOL_CAPSULES> = Predictor::new(robot, world, models);
+    predictor.plan(judges);
     for _ in 0..params.proposals.max(1) {
         let proposal = Proposal::draw(robot, q0, params, rng);
         let points = CheckPoints::new(robot, q0, &proposal, params.path_checks);
-        for (&slot, out) in judges.iter().zip(judged.iter_mut()) {
-            *out = models
-                .get(usize::from(slot))
-                .map_or(0.0, |model| points.predict(robot, world, model, scratch));
-        }
+        points.predict(&mut predictor, scratch, &mut judged);
         let spread = variance(judged.iter().take(judge_count).copied());
         if best.as_ref().is_none_or(|(_, _, v)| spread > *v) {
             for (&slot, &value) in judges.iter().zip(judged.iter()) {
@@ -206,10 +225,15 @@ pub fn select_test<const P: usize>(
         };
     };
     // The other models only need predicting for the chosen motion.
-    let judge_set = |slot: usize| judges.iter().any(|&j| usize::from(j) == slot);
-    for (slot, (model, out)) in models.iter().zip(predicted.iter_mut()).enumerate() {
-        if !judge_set(slot) {
-            *out = points.predict(robot, world, model, scratch);
+    let others: heapless::Vec<u16, P> = (0..models.len() as u16)
+        .filter(|slot| !judges.contains(slot))
+        .collect();
+    predictor.plan(&others);
+    let mut values = [0.0f32; P];
+    points.predict(&mut predictor, scratch, &mut values);
+    for (&slot, &value) in others.iter().zip(values.iter()) {
+        if let Some(p) = predicted.get_mut(usize::from(slot)) {
+            *p = value;
         }
     }
     Selection {
@@ -632,6 +656,144 @@ mod tests {
         assert!(
             fractional > 0,
             "premise: some prediction strictly between 0 and 1"
+        );
+    }
+
+    /// Algorithm 1 as first written, the reference for `select_test`: every
+    /// model posed whole and checked by `model_collides` at every point.
+    fn naive_select_test<const N: usize>(
+        robot: &Robot,
+        world: &World,
+        population: &Population<N>,
+        q0: &JointVector,
+        params: &SelectParams,
+        rng: &mut dyn Rng,
+        scratch: &mut PosedRobot,
+    ) -> Selection<N> {
+        let predict = |points: &CheckPoints, model: &Model, scratch: &mut PosedRobot| {
+            let samples = points.motions.len() / points.per_sample;
+            let hits = points
+                .motions
+                .chunks(points.per_sample)
+                .filter(|path| {
+                    path.iter()
+                        .any(|m| crate::collision::model_collides(robot, world, model, m, scratch))
+                })
+                .count();
+            hits as f32 / samples.max(1) as f32
+        };
+        let models = population.models();
+        let mut judges = [0u16; N];
+        let judge_count = population.fittest_k(params.judges.max(1), &mut judges);
+        let judges = &judges[..judge_count];
+        let mut predicted: heapless::Vec<f32, N> = models.iter().map(|_| f32::NAN).collect();
+        let mut best: Option<(Proposal, CheckPoints, f32)> = None;
+        let mut judged = [0.0f32; N];
+        for _ in 0..params.proposals.max(1) {
+            let proposal = Proposal::draw(robot, q0, params, rng);
+            let points = CheckPoints::new(robot, q0, &proposal, params.path_checks);
+            for (&slot, out) in judges.iter().zip(judged.iter_mut()) {
+                *out = predict(&points, &models[usize::from(slot)], scratch);
+            }
+            let spread = variance(judged.iter().take(judge_count).copied());
+            if best.as_ref().is_none_or(|(_, _, v)| spread > *v) {
+                for (&slot, &value) in judges.iter().zip(judged.iter()) {
+                    predicted[usize::from(slot)] = value;
+                }
+                best = Some((proposal, points, spread));
+            }
+        }
+        let (proposal, points, spread) = best.unwrap();
+        for (slot, (model, out)) in models.iter().zip(predicted.iter_mut()).enumerate() {
+            if !judges.contains(&(slot as u16)) {
+                *out = predict(&points, model, scratch);
+            }
+        }
+        Selection {
+            target: proposal.target,
+            predicted,
+            variance: spread,
+        }
+    }
+
+    /// `select_test` against the reference on populations of families
+    /// (with errors from random outcomes) of the Baxter-like robot, for
+    /// both spaces, both sensor PDFs, one and three checks per path: the
+    /// same target, predictions and variance to the bit, and the same draws.
+    #[test]
+    fn select_test_is_the_reference_algorithm_to_the_bit() {
+        const N: usize = 48;
+        let robot = testing::baxter_like();
+        let world = testing::baxter_like_world();
+        let start = testing::baxter_like_start();
+        let order = crate::space::OrderSpace::new(&robot).unwrap();
+        let axes = crate::space::AxesSpace::new(&robot, &[0, 7]).unwrap();
+        let mut scratch = PosedRobot::default();
+        let (mut contacts, mut spread) = (0, 0);
+        for (case, space) in [&order as &dyn crate::space::ModelSpace, &axes]
+            .into_iter()
+            .cycle()
+            .take(24)
+            .enumerate()
+        {
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(case as u64);
+            let mut population: Population<N> = Population::new();
+            for model in testing::families(space, &mut rng, 8, 5) {
+                population.push(model, space.rank(&model).unwrap());
+            }
+            for _ in 0..case % 4 {
+                let predicted: Vec<f32> = (0..population.len())
+                    .map(|_| [0.0, 0.4, 1.0][crate::random::below(&mut rng, 3)])
+                    .collect();
+                population.record(crate::random::chance(&mut rng, 0.5), &predicted);
+            }
+            let params = SelectParams {
+                proposals: 5,
+                samples: 5,
+                judges: 16,
+                step_size: 1.5,
+                sensor: [SensorPdf::Uniform, SensorPdf::Gaussian][case / 2 % 2],
+                path_checks: [1, 3][case / 4 % 2],
+            };
+            let mut a = Xoshiro256PlusPlus::seed_from_u64(100 + case as u64);
+            let mut b = a.clone();
+            let fast = select_test(
+                &robot,
+                &world,
+                &population,
+                &start,
+                &params,
+                &mut a,
+                &mut scratch,
+            );
+            let reference = naive_select_test(
+                &robot,
+                &world,
+                &population,
+                &start,
+                &params,
+                &mut b,
+                &mut scratch,
+            );
+            assert_eq!(fast.target, reference.target, "case {case}");
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<u32>>();
+            assert_eq!(
+                bits(&fast.predicted),
+                bits(&reference.predicted),
+                "case {case}"
+            );
+            assert_eq!(
+                fast.variance.to_bits(),
+                reference.variance.to_bits(),
+                "case {case}"
+            );
+            assert_eq!(a.next_u64(), b.next_u64(), "case {case}");
+            contacts += fast.predicted.iter().filter(|&&p| p > 0.0).count();
+            spread += usize::from(fast.variance > 0.0);
+        }
+        assert!(
+            contacts > 300 && spread > 20,
+            "premise: {contacts} contacts, {spread} spread"
         );
     }
 }

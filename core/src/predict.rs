@@ -1,0 +1,671 @@
+//! The collision verdicts of many candidate models at one joint vector,
+//! sharing the work between models that share an arm or the start of one.
+//!
+//! A model collides when one of its arms touches an obstacle or itself, or
+//! when two of its arms touch each other: exactly the pairs that
+//! [`crate::collision::collides`] tests. The first two depend only on the
+//! arm's slice of the model's slots, so a [`Predictor`] sorts the members'
+//! slices of each arm lexicographically (once per set of members) and, at
+//! each joint vector, poses each distinct slice once, keeping the frames,
+//! capsules and verdicts of the prefix it shares with the slice posed before
+//! it. In the order space a child keeps, with probability about 1/3, a whole
+//! arm of its parent; in the axes space models share long prefixes. A slice
+//! that touches decides all its models at once, and so does a prefix: the
+//! slices after it that share it are not posed. For the other models only
+//! the capsule pairs across arms remain, tested per model against posed
+//! slices: the arm with the most distinct slices is posed last, one slice at
+//! a time, the others are kept in a pool of `C` capsules. A model whose slice
+//! found no room in the pool is posed whole and checked by
+//! [`model_collides`].
+//!
+//! The verdicts are exactly those of [`model_collides`]: each capsule is
+//! posed by the same operations as in [`crate::kinematics::pose_robot`], and
+//! each obstacle and pair is tested by the same functions with the same
+//! arguments, only once where models share it. Only the order of the tests
+//! differs, and a verdict is their disjunction.
+//!
+//! Memory: a `Predictor<P, C>` holds `48·C` bytes of pool, 2.8 KB of posed
+//! arm and about 34 bytes per member of capacity `P`.
+//! [`crate::select::select_test`] keeps one on the stack: 30 KB for the
+//! Baxter problem (`P = 90`, `C = 512`).
+//!
+//! Not here: which models to predict, along which paths, from how many
+//! samples ([`crate::select`]).
+
+use crate::capacity::{MAX_ARMS, MAX_CAPSULES, MAX_MODULES};
+use crate::collision::{capsules_touch, model_collides, touches_world};
+use crate::geometry::Pose;
+use crate::kinematics::{Arm, JointMotions, Model, PosedCapsule, PosedRobot, Robot, Slot};
+use crate::world::World;
+
+/// The slots of `model` on `arm`, as [`crate::kinematics::pose_robot`] takes
+/// them (fewer when the model is short, none for a missing model).
+fn arm_slots<'m>(model: Option<&'m Model>, arm: &Arm) -> &'m [Slot] {
+    let slots = model.map_or(&[][..], Model::slots);
+    let range = arm.positions();
+    let end = range.end.min(slots.len());
+    slots.get(range.start.min(end)..end).unwrap_or_default()
+}
+
+/// A distinct slice of one arm, in sorted order.
+#[derive(Clone, Copy, Debug)]
+struct Distinct {
+    /// Where its members start in [`ArmPlan::order`].
+    first: u16,
+    /// Leading positions it shares with the distinct slice before it.
+    shared: u8,
+}
+
+/// The members sorted by their slice of one arm.
+#[derive(Clone, Debug)]
+struct ArmPlan<const P: usize> {
+    /// Member indices, sorted by slice.
+    order: heapless::Vec<u16, P>,
+    /// Per member index: its distinct slice.
+    slice_of: [u16; P],
+    distinct: heapless::Vec<Distinct, P>,
+}
+
+impl<const P: usize> ArmPlan<P> {
+    fn new(models: &[Model], members: &[u16], arm: &Arm) -> Self {
+        let slots = |member: u16| {
+            let slot = members
+                .get(usize::from(member))
+                .copied()
+                .unwrap_or(u16::MAX);
+            arm_slots(models.get(usize::from(slot)), arm)
+        };
+        let mut order: heapless::Vec<u16, P> = (0..members.len().min(P) as u16).collect();
+        order.sort_unstable_by(|&a, &b| slots(a).cmp(slots(b)));
+        let mut plan = ArmPlan {
+            order: heapless::Vec::new(),
+            slice_of: [0; P],
+            distinct: heapless::Vec::new(),
+        };
+        let mut previous: Option<&[Slot]> = None;
+        for (index, &member) in order.iter().enumerate() {
+            let current = slots(member);
+            if previous != Some(current) {
+                let shared = previous.map_or(0, |p| {
+                    p.iter().zip(current).take_while(|(a, b)| a == b).count()
+                });
+                let _ = plan.distinct.push(Distinct {
+                    first: index as u16,
+                    shared: shared as u8,
+                });
+                previous = Some(current);
+            }
+            if let Some(slice) = plan.slice_of.get_mut(usize::from(member)) {
+                *slice = plan.distinct.len().saturating_sub(1) as u16;
+            }
+        }
+        plan.order = order;
+        plan
+    }
+
+    /// The member indices of distinct slice `slice`.
+    fn members_of(&self, slice: usize) -> &[u16] {
+        let start = self.distinct.get(slice).map_or(0, |d| usize::from(d.first));
+        let end = self
+            .distinct
+            .get(slice + 1)
+            .map_or(self.order.len(), |d| usize::from(d.first));
+        self.order.get(start..end).unwrap_or_default()
+    }
+}
+
+/// One arm posed along a slice, kept for the next slice that shares its
+/// start.
+#[derive(Clone, Debug)]
+struct ArmStack {
+    /// `frames[p]`: the frame entering position `p`, before its joint motion.
+    frames: [Pose; MAX_MODULES + 1],
+    /// `starts[p]`: where the capsules of position `p` begin.
+    starts: [u8; MAX_MODULES + 1],
+    capsules: heapless::Vec<PosedCapsule, MAX_CAPSULES>,
+    /// Positions posed, all free of contact.
+    valid: usize,
+    /// The position at which the posed prefix touched something.
+    touched: Option<usize>,
+}
+
+impl ArmStack {
+    fn new() -> Self {
+        ArmStack {
+            frames: [Pose::identity(); MAX_MODULES + 1],
+            starts: [0; MAX_MODULES + 1],
+            capsules: heapless::Vec::new(),
+            valid: 0,
+            touched: None,
+        }
+    }
+
+    fn reset(&mut self, mount: Pose) {
+        if let Some(first) = self.frames.first_mut() {
+            *first = mount;
+        }
+        self.capsules.clear();
+        self.valid = 0;
+        self.touched = None;
+    }
+
+    fn start(&self, position: usize) -> usize {
+        self.starts.get(position).map_or(0, |&s| usize::from(s))
+    }
+
+    /// Poses `slots` of arm `arm`, which share their first `shared` positions
+    /// with the slots posed before (since the last reset), and tells whether
+    /// they touch an obstacle or themselves. When they do not, `capsules`
+    /// holds the whole posed slice.
+    fn advance(
+        &mut self,
+        robot: &Robot,
+        world: &World,
+        arm: u8,
+        slots: &[Slot],
+        shared: usize,
+        motions: &JointMotions,
+    ) -> bool {
+        if self.touched.is_some_and(|at| at < shared) {
+            return true;
+        }
+        self.touched = None;
+        self.valid = self.valid.min(shared);
+        self.capsules.truncate(self.start(self.valid));
+        let skip = usize::from(robot.neighbour_skip());
+        for (position, slot) in slots.iter().enumerate().skip(self.valid) {
+            let mut frame = self
+                .frames
+                .get(position)
+                .copied()
+                .unwrap_or(Pose::identity());
+            if let Some(module) = robot.module(usize::from(slot.module)) {
+                frame *= motions.motion(usize::from(slot.module), slot.axis);
+                // Positions more than `skip` back: the pairs `collides` tests.
+                let far = if position > skip {
+                    self.start(position - skip)
+                } else {
+                    0
+                };
+                for capsule in &module.link.capsules {
+                    let capsule = capsule.transformed(&frame);
+                    let posed = PosedCapsule {
+                        bound: capsule.bounding_sphere(),
+                        capsule,
+                        arm,
+                        position: position as u8,
+                    };
+                    let earlier = self.capsules.get(..far).unwrap_or_default();
+                    if touches_world(world, &posed)
+                        || earlier.iter().any(|a| capsules_touch(a, &posed))
+                    {
+                        self.touched = Some(position);
+                        self.capsules.truncate(self.start(position));
+                        self.valid = position;
+                        return true;
+                    }
+                    let _ = self.capsules.push(posed);
+                }
+                frame *= module.link.to_next;
+            }
+            if let Some(next) = self.frames.get_mut(position + 1) {
+                *next = frame;
+            }
+            if let Some(next) = self.starts.get_mut(position + 1) {
+                *next = self.capsules.len() as u8;
+            }
+            self.valid = position + 1;
+        }
+        false
+    }
+}
+
+/// What posing one distinct slice found.
+#[derive(Clone, Copy, Debug)]
+enum Posed {
+    /// It touches an obstacle or itself.
+    Touches,
+    /// Free; its capsules are `pool[start..start + len]`.
+    Free { start: u16, len: u16 },
+    /// Free, but the pool was full.
+    Unpooled,
+}
+
+/// Collision verdicts for a set of members (population slots) at joint
+/// vectors, with up to `P` members and a pool of `C` capsules.
+#[derive(Debug)]
+pub struct Predictor<'a, const P: usize, const C: usize> {
+    robot: &'a Robot,
+    world: &'a World,
+    models: &'a [Model],
+    members: heapless::Vec<u16, P>,
+    arms: heapless::Vec<ArmPlan<P>, MAX_ARMS>,
+    /// The arm posed last, one slice at a time, never pooled.
+    last: usize,
+    stack: ArmStack,
+    pool: heapless::Vec<PosedCapsule, C>,
+    posed: [[Posed; P]; MAX_ARMS],
+    needed: [[bool; P]; MAX_ARMS],
+}
+
+impl<'a, const P: usize, const C: usize> Predictor<'a, P, C> {
+    /// A predictor for `models` (a population's slots), with no members yet.
+    pub fn new(robot: &'a Robot, world: &'a World, models: &'a [Model]) -> Self {
+        Predictor {
+            robot,
+            world,
+            models,
+            members: heapless::Vec::new(),
+            arms: heapless::Vec::new(),
+            last: 0,
+            stack: ArmStack::new(),
+            pool: heapless::Vec::new(),
+            posed: [[Posed::Unpooled; P]; MAX_ARMS],
+            needed: [[false; P]; MAX_ARMS],
+        }
+    }
+
+    /// Predicts for `members` (slots of the models; past `P` dropped) from
+    /// now on. A slot with no model never collides.
+    pub fn plan(&mut self, members: &[u16]) {
+        self.members = members.iter().copied().take(P).collect();
+        self.arms.clear();
+        for arm in self.robot.arms() {
+            let _ = self
+                .arms
+                .push(ArmPlan::new(self.models, &self.members, arm));
+        }
+        // Most distinct slices: posed last, so never pooled.
+        self.last = (0..self.arms.len())
+            .max_by_key(|&a| {
+                let distinct = self.arms.get(a).map_or(0, |p| p.distinct.len());
+                (distinct, core::cmp::Reverse(a))
+            })
+            .unwrap_or(0);
+    }
+
+    pub fn members(&self) -> &[u16] {
+        &self.members
+    }
+
+    fn model(&self, member: usize) -> Option<&'a Model> {
+        let slot = self.members.get(member)?;
+        self.models.get(usize::from(*slot))
+    }
+
+    /// At `motions`, clears `undecided[i]` for each undecided member `i`
+    /// (an index into [`Predictor::members`]) whose model collides. Members
+    /// not undecided are not checked.
+    pub fn find_contacts(
+        &mut self,
+        motions: &JointMotions,
+        undecided: &mut [bool],
+        scratch: &mut PosedRobot,
+    ) {
+        let robot = self.robot;
+        for (plan, needed) in self.arms.iter().zip(self.needed.iter_mut()) {
+            needed.fill(false);
+            for (member, _) in undecided.iter().enumerate().filter(|(_, u)| **u) {
+                let slice = plan.slice_of.get(member).copied().unwrap_or(0);
+                if let Some(flag) = needed.get_mut(usize::from(slice)) {
+                    *flag = true;
+                }
+            }
+        }
+        self.pool.clear();
+        for (a, (arm, plan)) in robot.arms().iter().zip(&self.arms).enumerate() {
+            if a == self.last {
+                continue;
+            }
+            let (Some(needed), Some(posed)) = (self.needed.get(a), self.posed.get_mut(a)) else {
+                continue;
+            };
+            self.stack.reset(arm.mount);
+            let mut carried = 0;
+            for (slice, (distinct, state)) in plan.distinct.iter().zip(posed.iter_mut()).enumerate()
+            {
+                let shared = carried.min(usize::from(distinct.shared));
+                if !needed.get(slice).copied().unwrap_or(false) {
+                    carried = shared;
+                    continue;
+                }
+                carried = usize::MAX;
+                let member = plan.order.get(usize::from(distinct.first));
+                let model = member.and_then(|&m| self.members.get(usize::from(m)));
+                let slots = arm_slots(model.and_then(|&s| self.models.get(usize::from(s))), arm);
+                *state = if self
+                    .stack
+                    .advance(robot, self.world, a as u8, slots, shared, motions)
+                {
+                    Posed::Touches
+                } else {
+                    let start = self.pool.len();
+                    match self.pool.extend_from_slice(&self.stack.capsules) {
+                        Ok(()) => Posed::Free {
+                            start: start as u16,
+                            len: self.stack.capsules.len() as u16,
+                        },
+                        Err(_) => Posed::Unpooled,
+                    }
+                };
+            }
+        }
+        let (Some(arm), Some(plan)) = (robot.arms().get(self.last), self.arms.get(self.last))
+        else {
+            return;
+        };
+        self.stack.reset(arm.mount);
+        let mut carried = 0;
+        for (slice, distinct) in plan.distinct.iter().enumerate() {
+            let shared = carried.min(usize::from(distinct.shared));
+            let group = plan.members_of(slice);
+            if !group
+                .iter()
+                .any(|&m| undecided.get(usize::from(m)).copied().unwrap_or(false))
+            {
+                carried = shared;
+                continue;
+            }
+            carried = usize::MAX;
+            let first = group.first().map_or(usize::MAX, |&m| usize::from(m));
+            let slots = arm_slots(self.model(first), arm);
+            let touches =
+                self.stack
+                    .advance(robot, self.world, self.last as u8, slots, shared, motions);
+            for &member in group {
+                let member = usize::from(member);
+                let Some(flag) = undecided.get_mut(member) else {
+                    continue;
+                };
+                if *flag && (touches || self.touches_across(member, motions, scratch)) {
+                    *flag = false;
+                }
+            }
+        }
+    }
+
+    /// With the last arm of `member` posed free in the stack: whether
+    /// another arm of it touches, or two of its arms touch each other.
+    fn touches_across(
+        &self,
+        member: usize,
+        motions: &JointMotions,
+        scratch: &mut PosedRobot,
+    ) -> bool {
+        let mut pooled = true;
+        for (a, (plan, posed)) in self.arms.iter().zip(&self.posed).enumerate() {
+            if a == self.last {
+                continue;
+            }
+            let slice = plan.slice_of.get(member).copied().unwrap_or(0);
+            match posed.get(usize::from(slice)) {
+                Some(Posed::Touches) => return true,
+                Some(Posed::Free { .. }) => {}
+                Some(Posed::Unpooled) | None => pooled = false,
+            }
+        }
+        if !pooled {
+            return self.model(member).is_some_and(|model| {
+                model_collides(self.robot, self.world, model, motions, scratch)
+            });
+        }
+        let arms = self.arms.len();
+        (0..arms).any(|a| {
+            let first = self.capsules_of(a, member);
+            (a + 1..arms).any(|b| {
+                let second = self.capsules_of(b, member);
+                first
+                    .iter()
+                    .any(|x| second.iter().any(|y| capsules_touch(x, y)))
+            })
+        })
+    }
+
+    /// The posed capsules of arm `a` of `member` (whose slices are free).
+    fn capsules_of(&self, a: usize, member: usize) -> &[PosedCapsule] {
+        if a == self.last {
+            return &self.stack.capsules;
+        }
+        let slice = self
+            .arms
+            .get(a)
+            .and_then(|plan| plan.slice_of.get(member))
+            .copied()
+            .unwrap_or(0);
+        match self.posed.get(a).and_then(|p| p.get(usize::from(slice))) {
+            Some(&Posed::Free { start, len }) => {
+                let start = usize::from(start);
+                self.pool
+                    .get(start..start + usize::from(len))
+                    .unwrap_or_default()
+            }
+            _ => &[],
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(
+        clippy::unwrap_used,
+        clippy::indexing_slicing,
+        clippy::panic,
+        clippy::expect_used
+    )]
+
+    use super::*;
+    use crate::collision::touches_world;
+    use crate::kinematics::{JointVector, pose_robot};
+    use crate::random::{below, chance, uniform};
+    use crate::space::{AxesSpace, ModelSpace, OrderSpace};
+    use crate::testing;
+    use rand_core::SeedableRng;
+    use rand_xoshiro::Xoshiro256PlusPlus;
+    use std::vec::Vec;
+
+    /// How the models checked touched, found here from their capsules.
+    #[derive(Debug, Default)]
+    struct Seen {
+        free: usize,
+        /// An arm touches an obstacle or itself.
+        arm: usize,
+        /// Only two arms touch each other.
+        across: usize,
+        /// Free, with a free slice that found no room in the pool.
+        unpooled: usize,
+    }
+
+    fn tally(robot: &Robot, world: &World, model: &Model, q: &JointVector, seen: &mut Seen) {
+        let mut posed = PosedRobot::default();
+        pose_robot(robot, model, &JointMotions::new(robot, q), &mut posed);
+        let links = &posed.capsules;
+        let skip = robot.neighbour_skip();
+        let pairs = |same_arm: bool| {
+            links.iter().enumerate().any(|(i, a)| {
+                links[i + 1..].iter().any(|b| {
+                    let same = a.arm == b.arm;
+                    same == same_arm
+                        && !(same && a.position.abs_diff(b.position) <= skip)
+                        && capsules_touch(a, b)
+                })
+            })
+        };
+        if links.iter().any(|l| touches_world(world, l)) || pairs(true) {
+            seen.arm += 1;
+        } else if pairs(false) {
+            seen.across += 1;
+        } else {
+            seen.free += 1;
+        }
+    }
+
+    /// A joint vector on the way from `start` to a random one.
+    fn near(robot: &Robot, start: &JointVector, rng: &mut Xoshiro256PlusPlus) -> JointVector {
+        let mut random = *start;
+        for (value, module) in random.as_mut_slice().iter_mut().zip(robot.modules()) {
+            *value = uniform(rng, module.joint.lower, module.joint.upper);
+        }
+        start.lerp(&random, uniform(rng, 0.0, 1.0))
+    }
+
+    /// Predictor verdicts against `model_collides` for families of models
+    /// of `space`, random member sets (in random order, with a slot that has
+    /// no model) and random undecided members, at joint vectors near `start`.
+    fn compare<const C: usize>(
+        robot: &Robot,
+        world: &World,
+        space: &dyn ModelSpace,
+        start: &JointVector,
+        seed: u64,
+    ) -> Seen {
+        const P: usize = 48;
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let mut scratch = PosedRobot::default();
+        let mut seen = Seen::default();
+        for _ in 0..12 {
+            let (parents, children) = (1 + below(&mut rng, 8), below(&mut rng, 6));
+            let models = testing::families(space, &mut rng, parents, children);
+            let mut members: Vec<u16> = (0..models.len() as u16 + 1).collect();
+            for i in (1..members.len()).rev() {
+                members.swap(i, below(&mut rng, i + 1));
+            }
+            members.truncate(1 + below(&mut rng, members.len()));
+            let mut predictor: Predictor<'_, P, C> = Predictor::new(robot, world, &models);
+            predictor.plan(&members);
+            assert_eq!(predictor.members(), &members[..]);
+            for _ in 0..8 {
+                let q = near(robot, start, &mut rng);
+                let motions = JointMotions::new(robot, &q);
+                let all = chance(&mut rng, 0.5);
+                let before: Vec<bool> = members
+                    .iter()
+                    .map(|_| all || chance(&mut rng, 0.5))
+                    .collect();
+                let mut undecided = before.clone();
+                predictor.find_contacts(&motions, &mut undecided, &mut scratch);
+                for (i, &slot) in members.iter().enumerate() {
+                    let expected = models
+                        .get(usize::from(slot))
+                        .is_some_and(|m| model_collides(robot, world, m, &motions, &mut scratch));
+                    assert_eq!(
+                        undecided[i],
+                        before[i] && !expected,
+                        "member {i} (slot {slot}) at {q:?}"
+                    );
+                    if let (true, Some(model)) = (before[i], models.get(usize::from(slot))) {
+                        tally(robot, world, model, &q, &mut seen);
+                    }
+                }
+                for (a, plan) in predictor.arms.iter().enumerate() {
+                    if a == predictor.last {
+                        continue;
+                    }
+                    for (slice, state) in predictor.posed[a].iter().enumerate() {
+                        let needed = predictor.needed[a][slice] && slice < plan.distinct.len();
+                        if needed && matches!(state, Posed::Unpooled) {
+                            seen.unpooled += 1;
+                        }
+                    }
+                }
+            }
+        }
+        seen
+    }
+
+    fn assert_covered(seen: &Seen, across: bool, unpooled: bool) {
+        assert!(seen.free > 50 && seen.arm > 50, "premise: {seen:?}");
+        assert!(
+            !across || seen.across > 5,
+            "premise: arms touch each other: {seen:?}"
+        );
+        assert_eq!(unpooled, seen.unpooled > 0, "{seen:?}");
+    }
+
+    #[test]
+    fn order_space_verdicts_are_those_of_model_collides() {
+        let robot = testing::baxter_like();
+        let world = testing::baxter_like_world();
+        let space = OrderSpace::new(&robot).unwrap();
+        let start = testing::baxter_like_start();
+        let open = World::new(&[]).unwrap();
+        for seed in 0..4 {
+            assert_covered(
+                &compare::<512>(&robot, &world, &space, &start, seed),
+                false,
+                false,
+            );
+            // Room for one arm: the other models are posed whole.
+            assert_covered(
+                &compare::<9>(&robot, &world, &space, &start, seed),
+                false,
+                true,
+            );
+            // Without obstacles the arms reach each other more often.
+            assert_covered(
+                &compare::<512>(&robot, &open, &space, &start, seed),
+                true,
+                false,
+            );
+        }
+    }
+
+    #[test]
+    fn axes_space_verdicts_are_those_of_model_collides() {
+        let robot = testing::baxter_like();
+        let world = testing::baxter_like_world();
+        let space = AxesSpace::new(&robot, &[0, 7]).unwrap();
+        let start = testing::baxter_like_start();
+        let open = World::new(&[]).unwrap();
+        for seed in 0..4 {
+            assert_covered(
+                &compare::<512>(&robot, &world, &space, &start, seed),
+                false,
+                false,
+            );
+            assert_covered(
+                &compare::<9>(&robot, &world, &space, &start, seed),
+                false,
+                true,
+            );
+            assert_covered(
+                &compare::<512>(&robot, &open, &space, &start, seed),
+                true,
+                false,
+            );
+        }
+    }
+
+    #[test]
+    fn other_robots_verdicts_are_those_of_model_collides() {
+        // Two folding arms near each other, skip 1; one arm alone.
+        let robot = testing::robot(2, 4);
+        let space = OrderSpace::new(&robot).unwrap();
+        let start = JointVector::zeros(8).unwrap();
+        for seed in 0..3 {
+            let seen = compare::<512>(&robot, &testing::world(), &space, &start, seed);
+            assert_covered(&seen, false, false);
+        }
+        let robot = testing::arm4();
+        let start = JointVector::zeros(4).unwrap();
+        for space in [
+            &OrderSpace::new(&robot).unwrap() as &dyn ModelSpace,
+            &AxesSpace::new(&robot, &[0]).unwrap(),
+        ] {
+            let seen = compare::<4>(&robot, &testing::arm4_world(), space, &start, 5);
+            assert_covered(&seen, false, false);
+            assert_eq!(seen.across, 0);
+        }
+    }
+
+    #[test]
+    fn the_predictor_of_the_baxter_problem_takes_a_few_tens_of_kb() {
+        let size = size_of::<Predictor<'static, 90, { crate::select::POOL_CAPSULES }>>();
+        std::println!(
+            "size_of::<Predictor<90, {}>>() = {size} bytes (pool {}, arm stack {})",
+            crate::select::POOL_CAPSULES,
+            size_of::<heapless::Vec<PosedCapsule, { crate::select::POOL_CAPSULES }>>(),
+            size_of::<ArmStack>(),
+        );
+        assert!(size < 32 * 1024, "{size} bytes");
+    }
+}
