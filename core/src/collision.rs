@@ -8,9 +8,12 @@
 //! the same pairs with the same two tests, [`touches_world`] and
 //! [`capsules_touch`], sharing the work between models.
 
-use crate::geometry::query::capsule_capsule_exact;
+use crate::capacity::MAX_OBSTACLES;
+use crate::geometry::query::{capsule_capsule_exact, capsule_cuboid_exact};
+use crate::geometry::{Real, Sphere, Vector};
 use crate::kinematics::{JointMotions, Model, PosedCapsule, PosedRobot, Robot, pose_robot};
-use crate::world::World;
+use crate::world::{Shape, World};
+use nalgebra::Matrix3;
 
 /// Whether the posed robot touches an obstacle or itself.
 pub fn collides(robot: &Robot, world: &World, posed: &PosedRobot) -> bool {
@@ -39,6 +42,117 @@ pub fn touches_world(world: &World, link: &PosedCapsule) -> bool {
         .obstacles()
         .iter()
         .any(|obstacle| obstacle.touches(link))
+}
+
+/// The world with one more reject for its boxes, prepared once: a link
+/// whose bounding sphere lies clear of a box along one of the box's own
+/// axes does not touch it. The boxes' bounding spheres reject little for the
+/// big boxes (a table, the torso) that arms work next to.
+///
+/// [`ScreenedWorld::touches`] answers exactly as [`touches_world`]: the
+/// screen only rejects a link whose every point (all lie within its bounding
+/// sphere) is further than its radius from the box by a margin of 1e-4 of
+/// the coordinates' magnitude, hundreds of times the f32 rounding of the
+/// exact test; everything else goes to the same tests as [`touches_world`].
+#[derive(Clone, Debug)]
+pub struct ScreenedWorld<'w> {
+    world: &'w World,
+    screens: heapless::Vec<Screen, MAX_OBSTACLES>,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum Screen {
+    /// Tested as [`touches_world`] does.
+    Plain,
+    /// A box: its bounding sphere, `world_to_local` as a matrix and a
+    /// translation, its half extents and the part of the margin it fixes.
+    Box {
+        bound: Sphere,
+        rotation: Matrix3<Real>,
+        translation: Vector,
+        half: Vector,
+        margin: Vector,
+    },
+}
+
+/// Margin of the box screen, relative to the magnitudes involved.
+const SCREEN_MARGIN: Real = 1e-4;
+
+impl<'w> ScreenedWorld<'w> {
+    pub fn new(world: &'w World) -> Self {
+        let screens = world
+            .obstacles()
+            .iter()
+            .map(|obstacle| match obstacle.shape() {
+                Shape::Cuboid(cuboid) => {
+                    let to_local = cuboid.world_to_local();
+                    let translation = to_local.translation.vector;
+                    let fixed = 1.0 + 2.0 * translation.abs().sum();
+                    Screen::Box {
+                        bound: cuboid.bounding_sphere(),
+                        rotation: to_local.rotation.to_rotation_matrix().into_inner(),
+                        translation,
+                        half: *cuboid.half_extents(),
+                        margin: cuboid.half_extents().map(|h| SCREEN_MARGIN * (fixed + h)),
+                    }
+                }
+                Shape::Sphere(_) | Shape::HalfSpace(_) => Screen::Plain,
+            })
+            .collect();
+        ScreenedWorld { world, screens }
+    }
+
+    pub fn world(&self) -> &'w World {
+        self.world
+    }
+
+    /// Whether one link capsule touches an obstacle.
+    #[inline]
+    pub fn touches(&self, link: &PosedCapsule) -> bool {
+        let margin = Screen::link_margin(&link.bound);
+        let mut obstacles = self.world.obstacles().iter().zip(&self.screens);
+        obstacles.any(|(obstacle, screen)| {
+            !screen.clears(&link.bound, margin)
+                && match (screen, obstacle.shape()) {
+                    (Screen::Box { .. }, Shape::Cuboid(cuboid)) => {
+                        capsule_cuboid_exact(&link.capsule, cuboid)
+                    }
+                    _ => obstacle.touches(link),
+                }
+        })
+    }
+}
+
+impl Screen {
+    /// The link's part of the margin.
+    #[inline]
+    fn link_margin(bound: &Sphere) -> Real {
+        SCREEN_MARGIN * (bound.radius + 2.0 * bound.center.coords.abs().sum())
+    }
+
+    /// Whether a link within `bound` is clear of the obstacle: for a box,
+    /// outside its bounding sphere or clear along one of its axes.
+    #[inline]
+    fn clears(&self, bound: &Sphere, link_margin: Real) -> bool {
+        let Screen::Box {
+            bound: box_bound,
+            rotation,
+            translation,
+            half,
+            margin,
+        } = self
+        else {
+            return false;
+        };
+        if !box_bound.overlaps(bound) {
+            return true;
+        }
+        let local = rotation * bound.center.coords + translation;
+        local
+            .iter()
+            .zip(half.iter().zip(margin.iter()))
+            .any(|(c, (h, m))| libm::fabsf(*c) - h - bound.radius > m + link_margin)
+    }
 }
 
 /// Whether two link capsules touch: their bounding spheres first, then the
@@ -279,5 +393,85 @@ mod tests {
         );
         // The test robot stands at z = 0.5, clear of the floor and the block.
         assert!(!check(&testing::robot(1, 3), &testing::world(), &[0.0; 3]));
+    }
+
+    /// Random capsules about rotated boxes, near the origin and 1 km from
+    /// it, many within a hair of touching: the screened world answers as
+    /// the plain tests, and its screen rejects links that the box's bounding
+    /// sphere lets through.
+    #[test]
+    fn the_box_screen_answers_as_the_plain_tests() {
+        use crate::random::{chance, uniform};
+        use rand_core::SeedableRng;
+        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(11);
+        let (mut touching, mut near, mut bound_passed, mut screened) = (0, 0, 0, 0);
+        let v = |rng: &mut rand_xoshiro::Xoshiro256PlusPlus, scale: f32| {
+            Vector::new(
+                uniform(rng, -scale, scale),
+                uniform(rng, -scale, scale),
+                uniform(rng, -scale, scale),
+            )
+        };
+        for case in 0..300 {
+            let centre = Vector::x() * [0.0, 3.0, 1000.0][case % 3] + v(&mut rng, 1.0);
+            let half = v(&mut rng, 0.6).abs();
+            let cuboid = Cuboid::new(Pose::new(centre, v(&mut rng, 3.0)), half);
+            let world = World::new(&[
+                Shape::Cuboid(cuboid),
+                Shape::Sphere(Sphere::new(Point::from(centre + v(&mut rng, 1.0)), 0.2)),
+                Shape::HalfSpace(HalfSpace::new(v(&mut rng, 1.0), -2.0).unwrap()),
+            ])
+            .unwrap();
+            let plain = World::new(&[Shape::Cuboid(cuboid)]).unwrap();
+            let screen = ScreenedWorld::new(&world);
+            for _ in 0..300 {
+                let radius = uniform(&mut rng, 0.0, 0.2);
+                // A point on the box's surface, pushed out along a face
+                // normal by the radius and a gap from -1 mm to 1 m, half the
+                // time a hair's breadth.
+                let mut local = Vector::new(
+                    uniform(&mut rng, -half.x, half.x),
+                    uniform(&mut rng, -half.y, half.y),
+                    uniform(&mut rng, -half.z, half.z),
+                );
+                let axis = crate::random::below(&mut rng, 3);
+                let side = if chance(&mut rng, 0.5) { 1.0 } else { -1.0 };
+                let gap = match crate::random::below(&mut rng, 4) {
+                    0 | 1 => uniform(&mut rng, -1e-6, 1e-5),
+                    2 => uniform(&mut rng, -1e-3, 0.1),
+                    _ => uniform(&mut rng, 0.1, 1.0),
+                };
+                local[axis] = side * (half[axis] + radius + gap);
+                let a = cuboid.pose() * Point::from(local);
+                let b = a + v(&mut rng, 0.4);
+                let capsule = Capsule::new(a, b, radius);
+                let link = PosedCapsule {
+                    bound: capsule.bounding_sphere(),
+                    capsule,
+                    arm: 0,
+                    position: 0,
+                };
+                assert_eq!(
+                    screen.touches(&link),
+                    touches_world(&world, &link),
+                    "{link:?} and {cuboid:?}"
+                );
+                let touches = touches_world(&plain, &link);
+                touching += usize::from(touches);
+                near += usize::from(gap.abs() < 1e-5);
+                let box_screen = screen.screens[0];
+                if !touches && Sphere::overlaps(&cuboid.bounding_sphere(), &link.bound) {
+                    bound_passed += 1;
+                    screened += usize::from(
+                        box_screen.clears(&link.bound, Screen::link_margin(&link.bound)),
+                    );
+                }
+                assert!(!(touches && box_screen.clears(&link.bound, 0.0)));
+            }
+        }
+        assert!(
+            touching > 10_000 && near > 20_000 && screened > 3_000,
+            "premise: {touching} touching, {near} near, {screened} of {bound_passed} screened"
+        );
     }
 }

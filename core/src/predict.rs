@@ -25,15 +25,15 @@
 //! differs, and a verdict is their disjunction.
 //!
 //! Memory: a `Predictor<P, C>` holds `48·C` bytes of pool, 2.8 KB of posed
-//! arm and about 34 bytes per member of capacity `P`.
-//! [`crate::select::select_test`] keeps one on the stack: 30 KB for the
-//! Baxter problem (`P = 90`, `C = 512`).
+//! arm, 1 KB of screened obstacles and about 34 bytes per member of
+//! capacity `P`. [`crate::select::select_test`] keeps one on the stack:
+//! 31 KB for the Baxter problem (`P = 90`, `C = 512`).
 //!
 //! Not here: which models to predict, along which paths, from how many
 //! samples ([`crate::select`]).
 
 use crate::capacity::{MAX_ARMS, MAX_CAPSULES, MAX_MODULES};
-use crate::collision::{capsules_touch, model_collides, touches_world};
+use crate::collision::{ScreenedWorld, capsules_touch, model_collides};
 use crate::geometry::Pose;
 use crate::kinematics::{Arm, JointMotions, Model, PosedCapsule, PosedRobot, Robot, Slot};
 use crate::world::World;
@@ -160,7 +160,7 @@ impl ArmStack {
     fn advance(
         &mut self,
         robot: &Robot,
-        world: &World,
+        world: &ScreenedWorld<'_>,
         arm: u8,
         slots: &[Slot],
         shared: usize,
@@ -196,9 +196,7 @@ impl ArmStack {
                         position: position as u8,
                     };
                     let earlier = self.capsules.get(..far).unwrap_or_default();
-                    if touches_world(world, &posed)
-                        || earlier.iter().any(|a| capsules_touch(a, &posed))
-                    {
+                    if world.touches(&posed) || earlier.iter().any(|a| capsules_touch(a, &posed)) {
                         self.touched = Some(position);
                         self.capsules.truncate(self.start(position));
                         self.valid = position;
@@ -236,7 +234,7 @@ enum Posed {
 #[derive(Debug)]
 pub struct Predictor<'a, const P: usize, const C: usize> {
     robot: &'a Robot,
-    world: &'a World,
+    world: ScreenedWorld<'a>,
     models: &'a [Model],
     members: heapless::Vec<u16, P>,
     arms: heapless::Vec<ArmPlan<P>, MAX_ARMS>,
@@ -253,7 +251,7 @@ impl<'a, const P: usize, const C: usize> Predictor<'a, P, C> {
     pub fn new(robot: &'a Robot, world: &'a World, models: &'a [Model]) -> Self {
         Predictor {
             robot,
-            world,
+            world: ScreenedWorld::new(world),
             models,
             members: heapless::Vec::new(),
             arms: heapless::Vec::new(),
@@ -335,7 +333,7 @@ impl<'a, const P: usize, const C: usize> Predictor<'a, P, C> {
                 let slots = arm_slots(model.and_then(|&s| self.models.get(usize::from(s))), arm);
                 *state = if self
                     .stack
-                    .advance(robot, self.world, a as u8, slots, shared, motions)
+                    .advance(robot, &self.world, a as u8, slots, shared, motions)
                 {
                     Posed::Touches
                 } else {
@@ -371,7 +369,7 @@ impl<'a, const P: usize, const C: usize> Predictor<'a, P, C> {
             let slots = arm_slots(self.model(first), arm);
             let touches =
                 self.stack
-                    .advance(robot, self.world, self.last as u8, slots, shared, motions);
+                    .advance(robot, &self.world, self.last as u8, slots, shared, motions);
             for &member in group {
                 let member = usize::from(member);
                 let Some(flag) = undecided.get_mut(member) else {
@@ -406,7 +404,7 @@ impl<'a, const P: usize, const C: usize> Predictor<'a, P, C> {
         }
         if !pooled {
             return self.model(member).is_some_and(|model| {
-                model_collides(self.robot, self.world, model, motions, scratch)
+                model_collides(self.robot, self.world.world(), model, motions, scratch)
             });
         }
         let arms = self.arms.len();
