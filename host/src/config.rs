@@ -280,7 +280,7 @@ fn default_discovery_timeout() -> f64 {
     3.0
 }
 fn default_reply_timeout() -> f64 {
-    0.05
+    0.1
 }
 fn default_heartbeat_timeout() -> f64 {
     0.3

@@ -343,7 +343,8 @@ fn the_watchdog_holds_and_latches_until_clear_fault() {
     assert_eq!((reply.sequence, reply.faults), (1, Faults::NONE));
     // 0.5 rad/s at 100 Hz: 5 mrad per control period.
     assert_eq!(reply.position, 5_000);
-    // No more setpoints: after the watchdog (250 ms at this speed factor)
+    // No more setpoints: after the watchdog (100 ms, its real-time value,
+    // which is the floor at this speed factor)
     // the module holds with the watchdog fault.
     let held = await_message(&mut host, &heartbeat_of_node_1(NodeState::Holding));
     let Message::Heartbeat(held) = held else {

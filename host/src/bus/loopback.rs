@@ -120,3 +120,75 @@ impl Bus for LoopbackEndpoint {
         &self.name
     }
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+
+    fn frame(id: u16) -> Frame {
+        Frame::standard(id, &[id as u8]).unwrap()
+    }
+
+    #[test]
+    fn every_frame_reaches_every_other_endpoint_in_order_and_not_the_sender() {
+        let bus = LoopbackBus::new();
+        let mut a = bus.endpoint("a");
+        let mut b = bus.endpoint("b");
+        let mut c = bus.endpoint("c");
+        a.send(&frame(1)).unwrap();
+        b.send(&frame(2)).unwrap();
+        a.send(&frame(3)).unwrap();
+        let none = Duration::ZERO;
+        let drain = |e: &mut LoopbackEndpoint| {
+            std::iter::from_fn(|| e.receive(none).unwrap())
+                .map(|f| f.raw_id())
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(drain(&mut a), [2]);
+        assert_eq!(drain(&mut b), [1, 3]);
+        assert_eq!(drain(&mut c), [1, 2, 3]);
+        assert_eq!(a.receive(Duration::from_millis(1)).unwrap(), None);
+    }
+
+    #[test]
+    fn endpoints_leave_when_dropped_and_late_ones_miss_earlier_frames() {
+        let bus = LoopbackBus::new();
+        let mut a = bus.endpoint("a");
+        let b = bus.endpoint("b");
+        a.send(&frame(1)).unwrap();
+        assert_eq!(bus.endpoints(), 2);
+        drop(b);
+        assert_eq!(bus.endpoints(), 1);
+        a.send(&frame(2)).unwrap();
+        let mut late = bus.endpoint("late");
+        assert_eq!(late.receive(Duration::ZERO).unwrap(), None);
+        a.send(&frame(3)).unwrap();
+        assert_eq!(late.receive(Duration::ZERO).unwrap(), Some(frame(3)));
+        assert_eq!(bus.dropped(), 0);
+    }
+
+    #[test]
+    fn a_full_queue_drops_and_counts() {
+        let bus = LoopbackBus::new();
+        let mut a = bus.endpoint("a");
+        let _idle = bus.endpoint("idle");
+        for _ in 0..QUEUE_CAPACITY + 5 {
+            a.send(&frame(7)).unwrap();
+        }
+        assert_eq!(bus.dropped(), 5);
+    }
+
+    #[test]
+    fn receive_waits_for_a_frame_from_another_thread() {
+        let bus = LoopbackBus::new();
+        let mut a = bus.endpoint("a");
+        let mut b = bus.endpoint("b");
+        let sender = std::thread::spawn(move || {
+            std::thread::sleep(Duration::from_millis(20));
+            a.send(&frame(9)).unwrap();
+        });
+        assert_eq!(b.receive(Duration::from_secs(5)).unwrap(), Some(frame(9)));
+        sender.join().unwrap();
+    }
+}

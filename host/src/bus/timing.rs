@@ -10,10 +10,13 @@
 //! - the modules' heartbeat period and watchdog,
 //! - the host's control-rate pacing, reply and heartbeat-loss timeouts.
 //!
-//! Operating-system scheduling does not speed up with `S`, so every scaled
-//! duration has a wall-clock floor ([`Floor`]): with a large factor the host
-//! runs the control loop in lock-step (as fast as the modules reply) while
-//! the timeouts stay long enough that a busy machine does not trip them.
+//! Operating-system scheduling does not speed up with `S`, so a scaled
+//! duration is never shorter than a wall-clock floor ([`Floor`]), unless
+//! its real-time value already is: `wall = min(d, max(d / S, floor))`. At
+//! `S = 1` every duration is exactly the configured one; with a large factor
+//! the host runs the control loop in lock-step (as fast as the modules
+//! reply) while the timeouts stay long enough that a busy machine does not
+//! trip them.
 
 use std::time::Duration;
 
@@ -58,11 +61,12 @@ impl SpeedFactor {
         self.0
     }
 
-    /// The wall-clock length of `robot_seconds` of robot time, at least
-    /// `floor`.
+    /// The wall-clock length of `robot_seconds` of robot time: divided by
+    /// the factor, at least `floor`, at most the real-time length.
     pub fn wall(self, robot_seconds: f64, floor: Floor) -> Duration {
-        let seconds = (robot_seconds / self.0).clamp(0.0, 1.0e6);
-        Duration::from_secs_f64(seconds).max(floor.duration())
+        let real = Duration::from_secs_f64(robot_seconds.clamp(0.0, 1.0e6));
+        let scaled = Duration::from_secs_f64((robot_seconds / self.0).clamp(0.0, 1.0e6));
+        scaled.max(floor.duration()).min(real)
     }
 }
 
@@ -80,5 +84,29 @@ impl std::str::FromStr for SpeedFactor {
             .ok()
             .and_then(SpeedFactor::new)
             .ok_or_else(|| format!("expected a speed factor >= 0.001, found `{s}`"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn real_time_is_the_configured_time_and_fast_time_has_floors() {
+        let real = SpeedFactor::REAL_TIME;
+        assert_eq!(real.wall(0.1, Floor::Timeout), Duration::from_millis(100));
+        assert_eq!(real.wall(0.01, Floor::Keepalive), Duration::from_millis(10));
+        let fast = SpeedFactor::new(1000.0).unwrap_or_default();
+        assert_eq!(fast.wall(0.01, Floor::None), Duration::from_micros(10));
+        assert_eq!(fast.wall(0.01, Floor::Keepalive), Duration::from_millis(1));
+        assert_eq!(fast.wall(0.3, Floor::Timeout), Duration::from_millis(250));
+        assert_eq!(fast.wall(0.1, Floor::Timeout), Duration::from_millis(100));
+        assert_eq!(fast.wall(100.0, Floor::Timeout), Duration::from_millis(250));
+        let slow = SpeedFactor::new(0.5).unwrap_or_default();
+        assert_eq!(slow.wall(0.1, Floor::Timeout), Duration::from_millis(100));
+        assert!(SpeedFactor::new(0.0).is_none());
+        assert!(SpeedFactor::new(f64::NAN).is_none());
+        assert!("fast".parse::<SpeedFactor>().is_err());
+        assert_eq!("1000".parse::<SpeedFactor>(), Ok(fast));
     }
 }
