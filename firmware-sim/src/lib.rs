@@ -47,16 +47,19 @@ pub fn run(bus: &mut dyn Bus, sim: &mut Simulator, stop: &AtomicBool) -> Result<
         Ok(())
     };
     loop {
+        // Everything that has arrived first, then the clocks: a thread that
+        // was descheduled for a while must not trip a watchdog whose
+        // setpoints are waiting in its queue.
+        while let Some(frame) = bus.receive(Duration::ZERO)? {
+            sim.handle_frame(Instant::now(), &frame, &mut out);
+            send(bus, &mut out)?;
+        }
+        if stop.load(Ordering::Relaxed) {
+            return Ok(());
+        }
         let now = Instant::now();
         let deadline = sim.poll(now, &mut out);
         send(bus, &mut out)?;
-        if stop.load(Ordering::Relaxed) {
-            while let Some(frame) = bus.receive(Duration::ZERO)? {
-                sim.handle_frame(Instant::now(), &frame, &mut out);
-                send(bus, &mut out)?;
-            }
-            return Ok(());
-        }
         let wait = deadline.saturating_duration_since(now).min(MAX_WAIT);
         if let Some(frame) = bus.receive(wait)? {
             sim.handle_frame(Instant::now(), &frame, &mut out);
@@ -123,4 +126,86 @@ pub fn parse_truth(problem: &Problem, spec: &str) -> Result<Model, String> {
         ));
     }
     Ok(model)
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
+mod tests {
+    use super::*;
+
+    fn load(name: &str) -> Problem {
+        Problem::load(&format!("embedded:{name}")).unwrap()
+    }
+
+    #[test]
+    fn truth_specs_in_the_display_syntax() {
+        let problem = load("arm4-order.toml");
+        let model = parse_truth(&problem, "[0z 2z 1z 3z]").unwrap();
+        assert_eq!(model.to_string(), "[0z 2z 1z 3z]");
+        assert_eq!(parse_truth(&problem, "0 2 1 3").unwrap(), model);
+        assert_eq!(parse_truth(&problem, " 0z,2z,1z,3z ").unwrap(), model);
+        for (spec, says) in [
+            ("0z 2z 1z", "expected 4 chain positions"),
+            ("0z 2z 1z 9z", "no module 9"),
+            ("0z 2z 1z 3w", "unknown axis"),
+            ("0z 2z 1z zz", "expected a module index"),
+            ("0z 0z 1z 3z", "not a model of arm4-order's space"),
+            ("0x 2z 1z 3z", "each with its own axis"),
+        ] {
+            let error = parse_truth(&problem, spec).unwrap_err();
+            assert!(error.contains(says), "{spec}: {error}");
+        }
+        let axes = load("baxter-axes.toml");
+        let nominal = "0z 1z 2z 3z 4z 5z 6z 7z 8z 9z 10z 11z 12z 13z";
+        assert!(parse_truth(&axes, nominal).is_ok());
+        let known_axis_changed = "0x 1z 2z 3z 4z 5z 6z 7z 8z 9z 10z 11z 12z 13z";
+        assert!(parse_truth(&axes, known_axis_changed).is_err());
+    }
+
+    #[test]
+    fn a_truth_in_collision_at_the_start_is_refused() {
+        use bodyschema_core::kinematics::JointMotions;
+        use bodyschema_core::space::ModelSpace;
+        let problem = load("arm4-order.toml");
+        let setup = &problem.setup;
+        let motions = JointMotions::new(&setup.robot, &setup.start);
+        let mut scratch = bodyschema_core::kinematics::PosedRobot::default();
+        let colliding = (0..problem.space.size())
+            .filter_map(|rank| problem.space.unrank(rank))
+            .find(|m| {
+                bodyschema_core::collision::model_collides(
+                    &setup.robot,
+                    &setup.world,
+                    m,
+                    &motions,
+                    &mut scratch,
+                )
+            });
+        let colliding = colliding.expect("some order of arm4 touches something at the start");
+        let error = Simulator::new(&problem, colliding, &SimOptions::default(), Instant::now())
+            .unwrap_err();
+        assert!(error.contains("in collision at the start"), "{error}");
+    }
+
+    #[test]
+    fn the_encoder_error_is_within_the_accuracy_and_zero_at_the_start() {
+        let problem = load("baxter-axes.toml");
+        let truth = parse_truth(&problem, "0z 1z 2z 3z 4z 5z 6z 7z 8z 9z 10z 11z 12z 13z").unwrap();
+        let sim = Simulator::new(&problem, truth, &SimOptions::default(), Instant::now()).unwrap();
+        for (node, module) in sim.nodes().iter().zip(problem.setup.robot.modules()) {
+            let accuracy = f64::from(module.joint.accuracy);
+            let start = node.reading;
+            assert_eq!(node.encoder.true_position(start), start);
+            for k in 0..=1000 {
+                let r = f64::from(module.joint.lower)
+                    + f64::from(module.joint.upper - module.joint.lower) * f64::from(k) / 1000.0;
+                let error = r - node.encoder.true_position(r);
+                assert!(
+                    error.abs() <= accuracy + 1e-12,
+                    "{} at {r}: {error}",
+                    node.config.name
+                );
+            }
+        }
+    }
 }
