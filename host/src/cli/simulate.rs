@@ -22,12 +22,23 @@ pub struct Args {
     /// α: proposals per test (1 = random motions).
     #[arg(long)]
     alpha: Option<usize>,
+    /// Which rule ends a trial: `truth` (the paper's: the fittest model
+    /// equals the hidden truth) or `confident` (the rule a real robot uses;
+    /// success is then judged against the truth afterwards).
+    #[arg(long, value_enum, default_value_t = StopRuleArg::Truth)]
+    stop_rule: StopRuleArg,
     /// Worker threads (0 = one per core).
     #[arg(long, default_value_t = 0)]
     threads: usize,
     /// Write the summary as JSON here.
     #[arg(long)]
     json: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum StopRuleArg {
+    Truth,
+    Confident,
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
@@ -39,22 +50,45 @@ pub fn run(args: Args) -> Result<(), CliError> {
         problem.algorithm.alpha = alpha;
     }
     let params = problem
-        .params(StopRule::Truth)
-        .map_err(|(key, message)| format!("{} (with the command-line overrides): key `{key}`: {message}", problem.source))?;
+        .params(match args.stop_rule {
+            StopRuleArg::Truth => StopRule::Truth,
+            StopRuleArg::Confident => StopRule::Confident,
+        })
+        .map_err(|(key, message)| {
+            format!(
+                "{} (with the command-line overrides): key `{key}`: {message}",
+                problem.source
+            )
+        })?;
     let trials = args.trials.unwrap_or(problem.simulation.trials);
     let seed = args.seed.unwrap_or(problem.simulation.seed);
 
     let bar = progress_bar(trials as u64, &problem.name());
     let started = Instant::now();
-    let results = thread_pool(args.threads)?.install(|| run_trials(&problem, &params, seed, trials, &|_| bar.inc(1)))?;
+    let results = thread_pool(args.threads)?
+        .install(|| run_trials(&problem, &params, seed, trials, &|_| bar.inc(1)))?;
     bar.finish_and_clear();
-    let summary = Summary::new(&problem, &params, seed, &results, started.elapsed().as_secs_f64());
+    let summary = Summary::new(
+        &problem,
+        &params,
+        seed,
+        &results,
+        started.elapsed().as_secs_f64(),
+    );
 
     println!(
         "{}: {} space, M = {}, μ+λ = {}, α = {}, {} trials, seed {}",
-        summary.config, summary.space, summary.model_space_size, summary.population, summary.alpha, trials, seed
+        summary.config,
+        summary.space,
+        summary.model_space_size,
+        summary.population,
+        summary.alpha,
+        trials,
+        seed
     );
-    println!("| space | μ+λ | α | success % | h_abs(φ_g) | cand. models | cand. model rate % | tests performed | total test length [rad] |");
+    println!(
+        "| space | μ+λ | α | success % | h_abs(φ_g) | cand. models | cand. model rate % | tests performed | total test length [rad] |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|");
     println!("{}", summary.table_row());
     println!(
@@ -72,8 +106,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
     );
     println!("wall time {:.1} s", summary.wall_s);
     if let Some(path) = &args.json {
-        std::fs::write(path, serde_json::to_string_pretty(&summary.to_json())? + "\n")
-            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        std::fs::write(
+            path,
+            serde_json::to_string_pretty(&summary.to_json())? + "\n",
+        )
+        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
     Ok(())
 }
