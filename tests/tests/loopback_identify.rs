@@ -63,14 +63,14 @@ fn the_same_seed_gives_the_same_run() {
     assert_eq!(a.test_length, b.test_length);
 }
 
-/// Baxter's axes (14 modules, 2 arms): 500 tests over the bus in a few
-/// seconds. Seed 1 is one for which the identifier, run to its iteration
-/// limit, ends on the truth; re-pick with `scan_seeds` if the algorithm's
-/// tuning changes.
+/// Baxter's axes (14 modules, 2 arms) over the bus in a few seconds. With
+/// seed 9 the confident stop rule fires, on the truth, after 350 tests (with
+/// the algorithm and configs of commit 8ec084b); if tuning changes that,
+/// re-pick the seed with `scan_seeds`.
 #[test]
 fn baxter_axes_is_identified_over_the_loopback_bus() {
     let problem = problem("baxter-axes.toml");
-    let (truth, report) = identify_seeded(&problem, 1);
+    let (truth, report) = identify_seeded(&problem, 9);
     assert_eq!(report.discovery.heartbeats.len(), 14);
     assert_eq!(
         report.model,
