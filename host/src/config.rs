@@ -316,19 +316,37 @@ impl BusSection {
     pub fn validate(&self, modules: usize) -> Result<(), (&'static str, String)> {
         let nodes = self.node_ids(modules);
         if nodes.len() != modules {
-            return Err(("bus.nodes", format!("expected {modules} node ids, one per module, found {}", nodes.len())));
+            return Err((
+                "bus.nodes",
+                format!(
+                    "expected {modules} node ids, one per module, found {}",
+                    nodes.len()
+                ),
+            ));
         }
         if let Some(bad) = nodes.iter().find(|n| !(1..=62).contains(*n)) {
-            return Err(("bus.nodes", format!("expected node ids in 1..=62, found {bad}")));
+            return Err((
+                "bus.nodes",
+                format!("expected node ids in 1..=62, found {bad}"),
+            ));
         }
         let mut sorted = nodes.clone();
         sorted.sort_unstable();
         if let Some(pair) = sorted.windows(2).find(|w| w.first() == w.get(1)) {
-            return Err(("bus.nodes", format!("expected distinct node ids, found {} twice", pair.first().copied().unwrap_or(0))));
+            return Err((
+                "bus.nodes",
+                format!(
+                    "expected distinct node ids, found {} twice",
+                    pair.first().copied().unwrap_or(0)
+                ),
+            ));
         }
         let positive = |x: f64| x.is_finite() && x > 0.0;
         if !(positive(self.control_rate) && self.control_rate <= 10_000.0) {
-            return Err(("bus.control_rate", "expected a rate in (0, 10000] Hz".into()));
+            return Err((
+                "bus.control_rate",
+                "expected a rate in (0, 10000] Hz".into(),
+            ));
         }
         if !(positive(self.speed_fraction) && self.speed_fraction <= 1.0) {
             return Err(("bus.speed_fraction", "expected a fraction in (0, 1]".into()));
@@ -340,7 +358,10 @@ impl BusSection {
             ("bus.watchdog", self.watchdog),
         ] {
             if !(positive(value) && value <= 3600.0) {
-                return Err((key, "expected a positive number of seconds (at most 3600)".into()));
+                return Err((
+                    key,
+                    "expected a positive number of seconds (at most 3600)".into(),
+                ));
             }
         }
         Ok(())
@@ -530,7 +551,10 @@ impl Problem {
         if !(problem.simulation.plant_increment.is_finite() && problem.simulation.plant_increment > 0.0) {
             return Err(error("simulation.plant_increment", "expected a positive number".into()));
         }
-        problem.bus.validate(problem.setup.robot.module_count()).map_err(|(key, message)| error(key, message))?;
+        problem
+            .bus
+            .validate(problem.setup.robot.module_count())
+            .map_err(|(key, message)| error(key, message))?;
         Ok(problem)
     }
 
