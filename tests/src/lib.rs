@@ -309,7 +309,9 @@ impl SharedBuffer {
 
 impl Rig {
     /// A station that sends a heartbeat of `node` (not a configured module)
-    /// every 5 ms until the rig stops.
+    /// after every frame it receives, and at least every millisecond, until
+    /// the rig stops: whenever the host hears the modules, it hears this
+    /// node too.
     pub fn stranger(&self, node: u8) -> Station<u64> {
         use bodyschema_core::wire::{Faults, Heartbeat, ModuleKind, NodeState};
         let mut endpoint = self.bus.endpoint("stranger");
@@ -319,20 +321,22 @@ impl Rig {
             let Some(node) = NodeId::new(node) else {
                 return 0;
             };
+            let heartbeat = Message::Heartbeat(Heartbeat {
+                node,
+                position: 0,
+                state: NodeState::Idle,
+                kind: ModuleKind::Revolute,
+                faults: Faults::NONE,
+                collision: false,
+            });
+            let Ok(frame) = heartbeat.encode::<Frame>() else {
+                return 0;
+            };
             while !stop.load(Ordering::Relaxed) {
-                let heartbeat = Message::Heartbeat(Heartbeat {
-                    node,
-                    position: 0,
-                    state: NodeState::Idle,
-                    kind: ModuleKind::Revolute,
-                    faults: Faults::NONE,
-                    collision: false,
-                });
-                if let Ok(frame) = heartbeat.encode::<Frame>() {
-                    let _ = endpoint.send(&frame);
+                if endpoint.send(&frame).is_ok() {
                     sent += 1;
                 }
-                std::thread::sleep(Duration::from_millis(5));
+                let _ = endpoint.receive(Duration::from_millis(1));
             }
             sent
         });

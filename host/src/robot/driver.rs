@@ -328,6 +328,8 @@ pub struct Driver {
     /// The targets of the latest tick.
     commanded: Vec<i32>,
     pending_move: Option<Vec<i32>>,
+    /// Finishing: no new ticks, done once the outstanding one is answered.
+    finishing: bool,
     transmit: VecDeque<Frame>,
     events: VecDeque<Event>,
     stats: Stats,
@@ -348,6 +350,7 @@ impl Driver {
             queued: None,
             commanded: vec![0; n],
             pending_move: None,
+            finishing: false,
             transmit: VecDeque::new(),
             events: VecDeque::new(),
             stats: Stats::default(),
@@ -383,9 +386,18 @@ impl Driver {
     }
 
     /// Stops streaming without an emergency stop: the modules hold on their
-    /// watchdogs. For the end of a successful run.
+    /// watchdogs. For the end of a successful run. An outstanding tick is
+    /// answered first (so that every setpoint sent has its reply in the
+    /// log); a module that does not answer it is still an error.
     pub fn finish(&mut self) {
-        if !self.is_finished() {
+        if self.is_finished() {
+            return;
+        }
+        self.queued = None;
+        self.pending_move = None;
+        if self.tick.is_some() {
+            self.finishing = true;
+        } else {
             self.phase = Phase::Done;
         }
     }
@@ -752,6 +764,10 @@ impl Driver {
         if let Some((index, faults)) = fault {
             let module = self.cfg.label(index);
             self.abort(DriverError::ModuleFault { module, faults });
+            return;
+        }
+        if self.finishing {
+            self.phase = Phase::Done;
             return;
         }
         let moving_at = tick.sent_at + self.cfg.tick_wall;
