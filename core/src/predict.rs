@@ -14,27 +14,30 @@
 //! slices after it that share it are not posed. For the other models only
 //! the capsule pairs across arms remain, tested per model against posed
 //! slices: the arm with the most distinct slices is posed last, one slice at
-//! a time, the others are kept in a pool of `C` capsules. A model whose slice
-//! found no room in the pool is posed whole and checked by
+//! a time, the others are kept in a pool of `C` capsules. Two arms whose
+//! boxes around their bounding spheres are apart are not paired at all. A
+//! model whose slice found no room in the pool is posed whole and checked by
 //! [`model_collides`].
 //!
 //! The verdicts are exactly those of [`model_collides`]: each capsule is
 //! posed by the same operations as in [`crate::kinematics::pose_robot`], and
 //! each obstacle and pair is tested by the same functions with the same
-//! arguments, only once where models share it. Only the order of the tests
-//! differs, and a verdict is their disjunction.
+//! arguments, only once where models share it, and skipped only where a
+//! reject with a margin (the box screen of [`ScreenedWorld`], apart
+//! reaches) shows that it would fail. Only the order of the tests differs,
+//! and a verdict is their disjunction.
 //!
 //! Memory: a `Predictor<P, C>` holds `48·C` bytes of pool, 2.8 KB of posed
-//! arm, 1 KB of screened obstacles and about 34 bytes per member of
+//! arm, 1.1 KB of screened obstacles and about 52 bytes per member of
 //! capacity `P`. [`crate::select::select_test`] keeps one on the stack:
-//! 31 KB for the Baxter problem (`P = 90`, `C = 512`).
+//! 33 KB for the Baxter problem (`P = 90`, `C = 512`).
 //!
 //! Not here: which models to predict, along which paths, from how many
 //! samples ([`crate::select`]).
 
 use crate::capacity::{MAX_ARMS, MAX_CAPSULES, MAX_MODULES};
 use crate::collision::{ScreenedWorld, capsules_touch, model_collides};
-use crate::geometry::Pose;
+use crate::geometry::{Pose, Real, Vector};
 use crate::kinematics::{Arm, JointMotions, Model, PosedCapsule, PosedRobot, Robot, Slot};
 use crate::world::World;
 
@@ -224,9 +227,49 @@ enum Posed {
     /// It touches an obstacle or itself.
     Touches,
     /// Free; its capsules are `pool[start..start + len]`.
-    Free { start: u16, len: u16 },
+    Free { start: u16, len: u16, reach: Reach },
     /// Free, but the pool was full.
     Unpooled,
+}
+
+/// The axis-aligned box around the bounding spheres of a posed slice,
+/// widened by [`REACH_MARGIN`] of their magnitude: when two slices' reaches
+/// are apart, no bounding sphere of one overlaps one of the other, however
+/// the overlap test rounds, so no capsule pair between them can touch.
+#[derive(Clone, Copy, Debug)]
+struct Reach {
+    lo: Vector,
+    hi: Vector,
+}
+
+/// Margin of a [`Reach`], relative to the magnitude of its coordinates.
+const REACH_MARGIN: Real = 1e-4;
+
+impl Reach {
+    fn of(capsules: &[PosedCapsule]) -> Self {
+        let mut reach = Reach {
+            lo: Vector::repeat(Real::INFINITY),
+            hi: Vector::repeat(Real::NEG_INFINITY),
+        };
+        if capsules.is_empty() {
+            return reach;
+        }
+        for capsule in capsules {
+            let (centre, radius) = (capsule.bound.center.coords, capsule.bound.radius);
+            reach.lo = reach.lo.inf(&centre.add_scalar(-radius));
+            reach.hi = reach.hi.sup(&centre.add_scalar(radius));
+        }
+        let magnitude = reach.lo.abs().max().max(reach.hi.abs().max());
+        let margin = REACH_MARGIN * (1.0 + magnitude);
+        reach.lo.add_scalar_mut(-margin);
+        reach.hi.add_scalar_mut(margin);
+        reach
+    }
+
+    fn apart(&self, other: &Reach) -> bool {
+        let below = |a: &Reach, b: &Reach| a.hi.iter().zip(b.lo.iter()).any(|(h, l)| h < l);
+        below(self, other) || below(other, self)
+    }
 }
 
 /// Collision verdicts for a set of members (population slots) at joint
@@ -242,8 +285,23 @@ pub struct Predictor<'a, const P: usize, const C: usize> {
     last: usize,
     stack: ArmStack,
     pool: heapless::Vec<PosedCapsule, C>,
-    posed: [[Posed; P]; MAX_ARMS],
-    needed: [[bool; P]; MAX_ARMS],
+    /// Per pooled arm (see [`pooled_row`]) and distinct slice: what posing
+    /// it found, and whether an undecided member has it.
+    posed: [[Posed; P]; POOLED_ARMS],
+    needed: [[bool; P]; POOLED_ARMS],
+}
+
+/// Arms whose posed slices are kept: all but the last.
+const POOLED_ARMS: usize = MAX_ARMS - 1;
+
+/// The row of arm `a` in the per-pooled-arm arrays, with arm `last` not
+/// pooled.
+fn pooled_row(last: usize, a: usize) -> Option<usize> {
+    match a.cmp(&last) {
+        core::cmp::Ordering::Less => Some(a),
+        core::cmp::Ordering::Equal => None,
+        core::cmp::Ordering::Greater => Some(a - 1),
+    }
 }
 
 impl<'a, const P: usize, const C: usize> Predictor<'a, P, C> {
@@ -258,8 +316,8 @@ impl<'a, const P: usize, const C: usize> Predictor<'a, P, C> {
             last: 0,
             stack: ArmStack::new(),
             pool: heapless::Vec::new(),
-            posed: [[Posed::Unpooled; P]; MAX_ARMS],
-            needed: [[false; P]; MAX_ARMS],
+            posed: [[Posed::Unpooled; P]; POOLED_ARMS],
+            needed: [[false; P]; POOLED_ARMS],
         }
     }
 
@@ -301,7 +359,11 @@ impl<'a, const P: usize, const C: usize> Predictor<'a, P, C> {
         scratch: &mut PosedRobot,
     ) {
         let robot = self.robot;
-        for (plan, needed) in self.arms.iter().zip(self.needed.iter_mut()) {
+        for (a, plan) in self.arms.iter().enumerate() {
+            let row = pooled_row(self.last, a);
+            let Some(needed) = row.and_then(|r| self.needed.get_mut(r)) else {
+                continue;
+            };
             needed.fill(false);
             for (member, _) in undecided.iter().enumerate().filter(|(_, u)| **u) {
                 let slice = plan.slice_of.get(member).copied().unwrap_or(0);
@@ -312,10 +374,11 @@ impl<'a, const P: usize, const C: usize> Predictor<'a, P, C> {
         }
         self.pool.clear();
         for (a, (arm, plan)) in robot.arms().iter().zip(&self.arms).enumerate() {
-            if a == self.last {
+            let Some(row) = pooled_row(self.last, a) else {
                 continue;
-            }
-            let (Some(needed), Some(posed)) = (self.needed.get(a), self.posed.get_mut(a)) else {
+            };
+            let (Some(needed), Some(posed)) = (self.needed.get(row), self.posed.get_mut(row))
+            else {
                 continue;
             };
             self.stack.reset(arm.mount);
@@ -342,6 +405,7 @@ impl<'a, const P: usize, const C: usize> Predictor<'a, P, C> {
                         Ok(()) => Posed::Free {
                             start: start as u16,
                             len: self.stack.capsules.len() as u16,
+                            reach: Reach::of(&self.stack.capsules),
                         },
                         Err(_) => Posed::Unpooled,
                     }
@@ -370,31 +434,34 @@ impl<'a, const P: usize, const C: usize> Predictor<'a, P, C> {
             let touches =
                 self.stack
                     .advance(robot, &self.world, self.last as u8, slots, shared, motions);
+            let reach = Reach::of(if touches { &[] } else { &self.stack.capsules });
             for &member in group {
                 let member = usize::from(member);
                 let Some(flag) = undecided.get_mut(member) else {
                     continue;
                 };
-                if *flag && (touches || self.touches_across(member, motions, scratch)) {
+                if *flag && (touches || self.touches_across(member, &reach, motions, scratch)) {
                     *flag = false;
                 }
             }
         }
     }
 
-    /// With the last arm of `member` posed free in the stack: whether
-    /// another arm of it touches, or two of its arms touch each other.
+    /// With the last arm of `member` posed free in the stack, reaching
+    /// `last`: whether another arm of it touches, or two of its arms touch
+    /// each other.
     fn touches_across(
         &self,
         member: usize,
+        last: &Reach,
         motions: &JointMotions,
         scratch: &mut PosedRobot,
     ) -> bool {
         let mut pooled = true;
-        for (a, (plan, posed)) in self.arms.iter().zip(&self.posed).enumerate() {
-            if a == self.last {
+        for (a, plan) in self.arms.iter().enumerate() {
+            let Some(posed) = pooled_row(self.last, a).and_then(|r| self.posed.get(r)) else {
                 continue;
-            }
+            };
             let slice = plan.slice_of.get(member).copied().unwrap_or(0);
             match posed.get(usize::from(slice)) {
                 Some(Posed::Touches) => return true,
@@ -409,35 +476,36 @@ impl<'a, const P: usize, const C: usize> Predictor<'a, P, C> {
         }
         let arms = self.arms.len();
         (0..arms).any(|a| {
-            let first = self.capsules_of(a, member);
+            let (first, first_reach) = self.posed_arm(a, member, last);
             (a + 1..arms).any(|b| {
-                let second = self.capsules_of(b, member);
-                first
-                    .iter()
-                    .any(|x| second.iter().any(|y| capsules_touch(x, y)))
+                let (second, second_reach) = self.posed_arm(b, member, last);
+                !first_reach.apart(&second_reach)
+                    && first
+                        .iter()
+                        .any(|x| second.iter().any(|y| capsules_touch(x, y)))
             })
         })
     }
 
-    /// The posed capsules of arm `a` of `member` (whose slices are free).
-    fn capsules_of(&self, a: usize, member: usize) -> &[PosedCapsule] {
-        if a == self.last {
-            return &self.stack.capsules;
-        }
+    /// The posed capsules of arm `a` of `member` (whose slices are free)
+    /// and their reach; `last` is the reach of the last arm.
+    fn posed_arm(&self, a: usize, member: usize, last: &Reach) -> (&[PosedCapsule], Reach) {
+        let Some(row) = pooled_row(self.last, a) else {
+            return (&self.stack.capsules, *last);
+        };
         let slice = self
             .arms
             .get(a)
             .and_then(|plan| plan.slice_of.get(member))
             .copied()
             .unwrap_or(0);
-        match self.posed.get(a).and_then(|p| p.get(usize::from(slice))) {
-            Some(&Posed::Free { start, len }) => {
+        match self.posed.get(row).and_then(|p| p.get(usize::from(slice))) {
+            Some(&Posed::Free { start, len, reach }) => {
                 let start = usize::from(start);
-                self.pool
-                    .get(start..start + usize::from(len))
-                    .unwrap_or_default()
+                let capsules = self.pool.get(start..start + usize::from(len));
+                (capsules.unwrap_or_default(), reach)
             }
-            _ => &[],
+            _ => (&[], Reach::of(&[])),
         }
     }
 }
@@ -555,11 +623,11 @@ mod tests {
                     }
                 }
                 for (a, plan) in predictor.arms.iter().enumerate() {
-                    if a == predictor.last {
+                    let Some(row) = pooled_row(predictor.last, a) else {
                         continue;
-                    }
-                    for (slice, state) in predictor.posed[a].iter().enumerate() {
-                        let needed = predictor.needed[a][slice] && slice < plan.distinct.len();
+                    };
+                    for (slice, state) in predictor.posed[row].iter().enumerate() {
+                        let needed = predictor.needed[row][slice] && slice < plan.distinct.len();
                         if needed && matches!(state, Posed::Unpooled) {
                             seen.unpooled += 1;
                         }
@@ -659,11 +727,62 @@ mod tests {
     fn the_predictor_of_the_baxter_problem_takes_a_few_tens_of_kb() {
         let size = size_of::<Predictor<'static, 90, { crate::select::POOL_CAPSULES }>>();
         std::println!(
-            "size_of::<Predictor<90, {}>>() = {size} bytes (pool {}, arm stack {})",
+            "size_of::<Predictor<90, {}>>() = {size} bytes (pool {}, arm stack {}, screened world {})",
             crate::select::POOL_CAPSULES,
             size_of::<heapless::Vec<PosedCapsule, { crate::select::POOL_CAPSULES }>>(),
             size_of::<ArmStack>(),
+            size_of::<ScreenedWorld<'static>>(),
         );
-        assert!(size < 32 * 1024, "{size} bytes");
+        assert!(size < 36 * 1024, "{size} bytes");
+    }
+
+    /// Random sets of links, near the origin and 1 km from it, from
+    /// overlapping to 1.5 m apart: reaches that are apart have no
+    /// overlapping bounding spheres between them.
+    #[test]
+    fn apart_reaches_have_no_overlapping_bounds() {
+        use crate::geometry::{Capsule, Point, Vector};
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(12);
+        let link = |rng: &mut Xoshiro256PlusPlus, at: Vector| {
+            let v = |rng: &mut Xoshiro256PlusPlus| {
+                Vector::new(
+                    uniform(rng, -0.3, 0.3),
+                    uniform(rng, -0.3, 0.3),
+                    uniform(rng, -0.3, 0.3),
+                )
+            };
+            let a = Point::from(at + v(rng));
+            let capsule = Capsule::new(a, a + v(rng), uniform(rng, 0.0, 0.1));
+            PosedCapsule {
+                bound: capsule.bounding_sphere(),
+                capsule,
+                arm: 0,
+                position: 0,
+            }
+        };
+        let (mut apart, mut close) = (0, 0);
+        for case in 0..4000 {
+            let origin = Vector::x() * [0.0, 1000.0][case % 2];
+            let first: Vec<PosedCapsule> =
+                (0..1 + case % 4).map(|_| link(&mut rng, origin)).collect();
+            let second: Vec<PosedCapsule> = (0..1 + case % 3)
+                .map(|_| {
+                    let at = origin + Vector::y() * uniform(&mut rng, 0.0, 1.5);
+                    link(&mut rng, at)
+                })
+                .collect();
+            let overlapping = first
+                .iter()
+                .any(|x| second.iter().any(|y| x.bound.overlaps(&y.bound)));
+            let is_apart = Reach::of(&first).apart(&Reach::of(&second));
+            assert!(!(is_apart && overlapping), "{first:?} {second:?}");
+            apart += usize::from(is_apart);
+            close += usize::from(!is_apart && !overlapping);
+        }
+        assert!(Reach::of(&[]).apart(&Reach::of(&[link(&mut rng, Vector::zeros())])));
+        assert!(
+            apart > 500 && close > 200,
+            "premise: {apart} apart, {close} close but apart"
+        );
     }
 }

@@ -10,7 +10,7 @@
 //! The predictions are [`crate::predict`]'s: the verdicts of
 //! [`crate::collision::model_collides`], with the work shared between models
 //! that share arms. [`select_test`] keeps its [`Predictor`] on the stack
-//! (31 KB for μ+λ = 90; see [`POOL_CAPSULES`]).
+//! (33 KB for μ+λ = 90; see [`POOL_CAPSULES`]).
 
 use crate::evolve::Population;
 use crate::kinematics::{JointMotions, JointVector, PosedRobot, Robot};
