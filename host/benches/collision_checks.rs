@@ -93,9 +93,10 @@ fn benches(c: &mut Criterion) {
             .filter(|p| collides(robot, world, p))
             .count();
         println!(
-            "{}: {PAIRS} random order models of {} modules at {PAIRS} joint vectors: {hits} in collision ({:.0} %), \
-             {} capsules per posed robot",
+            "{} (step {} rad): {PAIRS} random order models of {} modules at {PAIRS} joint vectors: {hits} in \
+             collision ({:.0} %), {} capsules per posed robot",
             workload.name,
+            problem.algorithm.step_size,
             robot.module_count(),
             hits as f64 * 100.0 / PAIRS as f64,
             workload.posed.first().map_or(0, |p| p.capsules.len()),

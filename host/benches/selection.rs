@@ -7,8 +7,11 @@
 //! iterations in, so its fitness h is spread and its fittest models are
 //! partly right. Each selection draws new proposals (the RNG runs on); the
 //! population and q0 stay fixed. α = 1 (one proposal, every model predicted
-//! once) is measured beside it as the floor. One selection costs
-//! α·γ·β + (μ+λ−γ)·β model checks (1050 for α = 5, 450 for α = 1).
+//! once) is measured beside it as the floor, and α = 5 again with
+//! `path_checks = 1` (the end point only, as the paper predicts) in case the
+//! shipped config checks more points per path. One selection predicts
+//! α·γ·β + (μ+λ−γ)·β sampled paths (1050 for α = 5, 450 for α = 1), each
+//! at up to `path_checks` points (a path stops at its first contact).
 
 use bodyschema::config::Problem;
 use bodyschema::simulate::{HostIdentifier, TrialSeeds, trial_truth};
@@ -29,7 +32,10 @@ const WARM_TESTS: usize = 165;
 type Error = Box<dyn std::error::Error>;
 
 /// The problem, its parameters and a mid-run population with its q0.
-fn mid_run(alpha: usize) -> Result<(Problem, Params, Population<256>, JointVector), Error> {
+fn mid_run(
+    alpha: usize,
+    path_checks: Option<usize>,
+) -> Result<(Problem, Params, Population<256>, JointVector), Error> {
     let mut problem = Problem::load("embedded:baxter-order.toml")?;
     problem.algorithm.population = 90;
     problem.algorithm.alpha = 5;
@@ -72,6 +78,9 @@ fn mid_run(alpha: usize) -> Result<(Problem, Params, Population<256>, JointVecto
             .map_err(|e| format!("{e}"))?;
     }
     params.selection.proposals = alpha;
+    if let Some(k) = path_checks {
+        params.selection.path_checks = k;
+    }
     Ok((
         problem.clone(),
         params,
@@ -87,8 +96,8 @@ fn benches(c: &mut Criterion) {
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(5))
         .sample_size(30);
-    for alpha in [5, 1] {
-        let (problem, params, population, q0) = match mid_run(alpha) {
+    for (alpha, path_checks) in [(5, None), (1, None), (5, Some(1))] {
+        let (problem, params, population, q0) = match mid_run(alpha, path_checks) {
             Ok(state) => state,
             Err(e) => {
                 eprintln!("cannot set up the selection bench: {e}");
@@ -98,12 +107,14 @@ fn benches(c: &mut Criterion) {
         let (robot, world) = (&problem.setup.robot, &problem.setup.world);
         let s = &params.selection;
         println!(
-            "selection α = {}, β = {}, γ = {}, μ+λ = {}: {} model checks per selection; h of the population \
-             after {WARM_TESTS} tests: {:.1} .. {:.1}",
+            "selection α = {}, β = {}, γ = {}, μ+λ = {}, step {} rad, path checks {}: {} sampled paths per \
+             selection; h of the population after {WARM_TESTS} tests: {:.1} .. {:.1}",
             s.proposals,
             s.samples,
             s.judges,
             population.len(),
+            s.step_size,
+            s.path_checks,
             s.proposals * s.judges * s.samples + (population.len() - s.judges) * s.samples,
             population
                 .error()
@@ -118,7 +129,11 @@ fn benches(c: &mut Criterion) {
         );
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(7);
         let mut scratch = PosedRobot::default();
-        group.bench_function(format!("select_test_alpha{alpha}_beta5_pop90"), |b| {
+        let name = format!(
+            "select_test_alpha{alpha}_beta5_pop90_paths{}",
+            s.path_checks
+        );
+        group.bench_function(name, |b| {
             b.iter(|| {
                 black_box(select_test(
                     robot,
