@@ -9,9 +9,9 @@
 //! without them on disk (`embedded:baxter-order.toml`).
 
 use crate::space::AnySpace;
+use bodyschema_core::evolve::EvolutionParams;
 use bodyschema_core::geometry::{Capsule, Cuboid, HalfSpace, Point, Pose, Sphere, Vector};
 use bodyschema_core::identify::{Params, StopRule};
-use bodyschema_core::evolve::EvolutionParams;
 use bodyschema_core::kinematics::{Arm, Axis, Joint, JointKind, JointVector, Link, Module, Robot};
 use bodyschema_core::select::{SelectParams, SensorPdf};
 use bodyschema_core::space::{AxesSpace, OrderSpace};
@@ -24,10 +24,19 @@ use std::path::{Path, PathBuf};
 /// The configs shipped in `configs/`, by file name.
 pub const EMBEDDED: &[(&str, &str)] = &[
     ("baxter.toml", include_str!("../../configs/baxter.toml")),
-    ("baxter-order.toml", include_str!("../../configs/baxter-order.toml")),
-    ("baxter-axes.toml", include_str!("../../configs/baxter-axes.toml")),
+    (
+        "baxter-order.toml",
+        include_str!("../../configs/baxter-order.toml"),
+    ),
+    (
+        "baxter-axes.toml",
+        include_str!("../../configs/baxter-axes.toml"),
+    ),
     ("arm4.toml", include_str!("../../configs/arm4.toml")),
-    ("arm4-order.toml", include_str!("../../configs/arm4-order.toml")),
+    (
+        "arm4-order.toml",
+        include_str!("../../configs/arm4-order.toml"),
+    ),
 ];
 
 /// The prefix that selects an embedded config instead of a file.
@@ -235,7 +244,11 @@ fn default_increment() -> f32 {
 
 impl Default for SimulationSection {
     fn default() -> Self {
-        SimulationSection { trials: default_trials(), seed: default_seed(), plant_increment: default_increment() }
+        SimulationSection {
+            trials: default_trials(),
+            seed: default_seed(),
+            plant_increment: default_increment(),
+        }
     }
 }
 
@@ -407,7 +420,10 @@ impl PoseEntry {
     fn pose(&self) -> Pose {
         let [x, y, z] = self.xyz;
         let [r, p, w] = self.rpy;
-        Pose::from_parts(Translation3::new(x, y, z), UnitQuaternion::from_euler_angles(r, p, w))
+        Pose::from_parts(
+            Translation3::new(x, y, z),
+            UnitQuaternion::from_euler_angles(r, p, w),
+        )
     }
 }
 
@@ -524,11 +540,19 @@ impl Problem {
         let file: ProblemFile = parse_toml(&source)?;
         let robot_source = source.sibling(&file.robot);
         let setup = load_robot(&robot_source)?;
-        let error = |key: &str, message: String| ConfigError { file: source.name(), line: None, key: key.into(), message };
+        let error = |key: &str, message: String| ConfigError {
+            file: source.name(),
+            line: None,
+            key: key.into(),
+            message,
+        };
         let space = match file.problem.space {
             SpaceName::Order => {
                 if file.problem.known_axes.is_some() {
-                    return Err(error("problem.known_axes", "only the axes space has known axes".into()));
+                    return Err(error(
+                        "problem.known_axes",
+                        "only the axes space has known axes".into(),
+                    ));
                 }
                 OrderSpace::new(&setup.robot).map(AnySpace::Order)
             }
@@ -547,9 +571,16 @@ impl Problem {
             simulation: file.simulation,
             bus: file.bus,
         };
-        problem.params(StopRule::Truth).map_err(|(key, message)| error(key, message))?;
-        if !(problem.simulation.plant_increment.is_finite() && problem.simulation.plant_increment > 0.0) {
-            return Err(error("simulation.plant_increment", "expected a positive number".into()));
+        problem
+            .params(StopRule::Truth)
+            .map_err(|(key, message)| error(key, message))?;
+        if !(problem.simulation.plant_increment.is_finite()
+            && problem.simulation.plant_increment > 0.0)
+        {
+            return Err(error(
+                "simulation.plant_increment",
+                "expected a positive number".into(),
+            ));
         }
         problem
             .bus
@@ -566,33 +597,57 @@ impl Problem {
         if a.population == 0 || !a.population.is_multiple_of(per_family) {
             return Err((
                 "algorithm.population",
-                format!("expected a positive multiple of {per_family} (1 + children_per_parent), found {}", a.population),
+                format!(
+                    "expected a positive multiple of {per_family} (1 + children_per_parent), found {}",
+                    a.population
+                ),
             ));
         }
         let gamma = a.gamma.unwrap_or((a.population / 3).max(1));
         if gamma == 0 || gamma > a.population {
-            return Err(("algorithm.gamma", format!("expected 1..={} (the population), found {gamma}", a.population)));
+            return Err((
+                "algorithm.gamma",
+                format!(
+                    "expected 1..={} (the population), found {gamma}",
+                    a.population
+                ),
+            ));
         }
         if a.alpha == 0 {
             return Err(("algorithm.alpha", "expected at least 1".into()));
         }
         if !(1..=bodyschema_core::select::MAX_SAMPLES).contains(&a.beta) {
-            return Err(("algorithm.beta", format!("expected 1..={}", bodyschema_core::select::MAX_SAMPLES)));
+            return Err((
+                "algorithm.beta",
+                format!("expected 1..={}", bodyschema_core::select::MAX_SAMPLES),
+            ));
         }
         if !(1..=bodyschema_core::select::MAX_PATH_CHECKS).contains(&a.path_checks) {
-            return Err(("algorithm.path_checks", format!("expected 1..={}", bodyschema_core::select::MAX_PATH_CHECKS)));
+            return Err((
+                "algorithm.path_checks",
+                format!("expected 1..={}", bodyschema_core::select::MAX_PATH_CHECKS),
+            ));
         }
         if !(a.step_size.is_finite() && a.step_size > 0.0) {
             return Err(("algorithm.step_size", "expected a positive number".into()));
         }
         if !(0.0..=1.0).contains(&a.seed_probability) {
-            return Err(("algorithm.seed_probability", "expected a probability in [0, 1]".into()));
+            return Err((
+                "algorithm.seed_probability",
+                "expected a probability in [0, 1]".into(),
+            ));
         }
         if a.tests_per_iteration == 0 || a.max_iterations == 0 {
-            return Err(("algorithm.tests_per_iteration", "tests_per_iteration and max_iterations must be at least 1".into()));
+            return Err((
+                "algorithm.tests_per_iteration",
+                "tests_per_iteration and max_iterations must be at least 1".into(),
+            ));
         }
         if a.tournament == Some(0) || a.max_redraws == 0 {
-            return Err(("algorithm.tournament", "tournament and max_redraws must be at least 1".into()));
+            return Err((
+                "algorithm.tournament",
+                "tournament and max_redraws must be at least 1".into(),
+            ));
         }
         Ok(Params {
             population: a.population,
@@ -626,7 +681,11 @@ impl Problem {
 
     /// A short name: the problem file's stem.
     pub fn name(&self) -> String {
-        let base = self.source.rsplit(['/', ':']).next().unwrap_or(&self.source);
+        let base = self
+            .source
+            .rsplit(['/', ':'])
+            .next()
+            .unwrap_or(&self.source);
         base.trim_end_matches(".toml").to_string()
     }
 }
@@ -646,7 +705,12 @@ pub fn load_robot_file(spec: &str) -> Result<RobotSetup, ConfigError> {
 
 fn load_robot(source: &Source) -> Result<RobotSetup, ConfigError> {
     let file: RobotFile = parse_toml(source)?;
-    let error = |key: String, message: String| ConfigError { file: source.name(), line: None, key, message };
+    let error = |key: String, message: String| ConfigError {
+        file: source.name(),
+        line: None,
+        key,
+        message,
+    };
     let mut modules = Vec::new();
     let mut module_names = Vec::new();
     let mut arms = Vec::new();
@@ -656,18 +720,30 @@ fn load_robot(source: &Source) -> Result<RobotSetup, ConfigError> {
             let key = |field: &str| format!("arm[{a}].module[{m}].{field}");
             let j = &entry.joint;
             let accuracy = j.accuracy.or(file.defaults.accuracy).ok_or_else(|| {
-                error(key("joint.accuracy"), "expected an encoder accuracy here or in [defaults]".into())
+                error(
+                    key("joint.accuracy"),
+                    "expected an encoder accuracy here or in [defaults]".into(),
+                )
             })?;
             let capsules = entry
                 .capsules
                 .iter()
                 .map(|c| Capsule::new(point(c.a), point(c.b), c.radius))
                 .collect::<Vec<_>>();
-            if capsules.iter().any(|c| !(c.radius.is_finite() && c.radius >= 0.0)) {
+            if capsules
+                .iter()
+                .any(|c| !(c.radius.is_finite() && c.radius >= 0.0))
+            {
                 return Err(error(key("capsules"), "expected radii >= 0".into()));
             }
             let capsules = heapless::Vec::from_slice(&capsules).map_err(|_| {
-                error(key("capsules"), format!("at most {} capsules per module", bodyschema_core::capacity::MAX_LINK_CAPSULES))
+                error(
+                    key("capsules"),
+                    format!(
+                        "at most {} capsules per module",
+                        bodyschema_core::capacity::MAX_LINK_CAPSULES
+                    ),
+                )
             })?;
             modules.push(Module {
                 joint: Joint {
@@ -685,12 +761,19 @@ fn load_robot(source: &Source) -> Result<RobotSetup, ConfigError> {
                     max_velocity: j.velocity,
                     accuracy,
                 },
-                link: Link { to_next: entry.next.pose(), capsules },
+                link: Link {
+                    to_next: entry.next.pose(),
+                    capsules,
+                },
             });
             module_names.push(entry.name.clone());
         }
         let len = modules.len() - first;
-        arms.push(Arm { mount: arm.mount.pose(), first: first as u8, len: len.min(255) as u8 });
+        arms.push(Arm {
+            mount: arm.mount.pose(),
+            first: first as u8,
+            len: len.min(255) as u8,
+        });
     }
     let robot = Robot::new(&modules, &arms, file.neighbour_skip).map_err(|e| {
         let key = match e {
@@ -704,9 +787,17 @@ fn load_robot(source: &Source) -> Result<RobotSetup, ConfigError> {
     })?;
     let start = JointVector::from_slice(&file.start)
         .filter(|s| s.len() == robot.module_count())
-        .ok_or_else(|| error("start".into(), format!("expected {} values, one per module", robot.module_count())))?;
+        .ok_or_else(|| {
+            error(
+                "start".into(),
+                format!("expected {} values, one per module", robot.module_count()),
+            )
+        })?;
     if !robot.within_limits(&start) {
-        return Err(error("start".into(), "expected every value within its joint's limits".into()));
+        return Err(error(
+            "start".into(),
+            "expected every value within its joint's limits".into(),
+        ));
     }
     let mut shapes = Vec::new();
     let mut obstacle_names = Vec::new();
@@ -716,30 +807,54 @@ fn load_robot(source: &Source) -> Result<RobotSetup, ConfigError> {
             (Some(b), None, None) => {
                 let (lo, hi) = (vector(b.min), vector(b.max));
                 if lo.iter().zip(hi.iter()).any(|(l, h)| l > h) {
-                    return Err(error(key + ".box", "expected min <= max on every axis".into()));
+                    return Err(error(
+                        key + ".box",
+                        "expected min <= max on every axis".into(),
+                    ));
                 }
                 let center = (lo + hi) * 0.5;
                 let [r, p, y] = b.rpy;
-                let pose = Pose::from_parts(Translation3::from(center), UnitQuaternion::from_euler_angles(r, p, y));
+                let pose = Pose::from_parts(
+                    Translation3::from(center),
+                    UnitQuaternion::from_euler_angles(r, p, y),
+                );
                 Shape::Cuboid(Cuboid::new(pose, (hi - lo) * 0.5))
             }
             (None, Some(s), None) => {
                 if !(s.radius.is_finite() && s.radius >= 0.0) {
-                    return Err(error(key + ".sphere.radius", "expected a radius >= 0".into()));
+                    return Err(error(
+                        key + ".sphere.radius",
+                        "expected a radius >= 0".into(),
+                    ));
                 }
                 Shape::Sphere(Sphere::new(point(s.center), s.radius))
             }
-            (None, None, Some(h)) => Shape::HalfSpace(
-                HalfSpace::new(vector(h.normal), h.offset)
-                    .ok_or_else(|| error(key.clone() + ".half_space.normal", "expected a non-zero normal".into()))?,
-            ),
-            _ => return Err(error(key, "expected exactly one of `box`, `sphere`, `half_space`".into())),
+            (None, None, Some(h)) => {
+                Shape::HalfSpace(HalfSpace::new(vector(h.normal), h.offset).ok_or_else(|| {
+                    error(
+                        key.clone() + ".half_space.normal",
+                        "expected a non-zero normal".into(),
+                    )
+                })?)
+            }
+            _ => {
+                return Err(error(
+                    key,
+                    "expected exactly one of `box`, `sphere`, `half_space`".into(),
+                ));
+            }
         };
         shapes.push(shape);
         obstacle_names.push(o.name.clone());
     }
     let world = World::new(&shapes).ok_or_else(|| {
-        error("obstacle".into(), format!("at most {} obstacles", bodyschema_core::capacity::MAX_OBSTACLES))
+        error(
+            "obstacle".into(),
+            format!(
+                "at most {} obstacles",
+                bodyschema_core::capacity::MAX_OBSTACLES
+            ),
+        )
     })?;
     Ok(RobotSetup {
         robot,

@@ -35,7 +35,10 @@ impl fmt::Display for TrialError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             TrialError::NoFreeTruth => {
-                write!(f, "no true model drawn in {TRUTH_ATTEMPTS} attempts is free at the start configuration")
+                write!(
+                    f,
+                    "no true model drawn in {TRUTH_ATTEMPTS} attempts is free at the start configuration"
+                )
             }
             TrialError::Identifier(e) => write!(f, "identifier: {e}"),
             TrialError::Plant(e) => write!(f, "plant: {e}"),
@@ -65,7 +68,11 @@ fn splitmix64(state: &mut u64) -> u64 {
 impl TrialSeeds {
     pub fn new(seed: u64, trial: usize) -> TrialSeeds {
         let mut state = seed ^ (trial as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
-        TrialSeeds { truth: splitmix64(&mut state), identifier: splitmix64(&mut state), plant: splitmix64(&mut state) }
+        TrialSeeds {
+            truth: splitmix64(&mut state),
+            identifier: splitmix64(&mut state),
+            plant: splitmix64(&mut state),
+        }
     }
 }
 
@@ -73,8 +80,15 @@ impl TrialSeeds {
 pub fn trial_truth(problem: &Problem, seed: u64) -> Result<Model, TrialError> {
     let setup = &problem.setup;
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    draw_truth(&problem.space, &setup.robot, &setup.world, &setup.start, &mut rng, TRUTH_ATTEMPTS)
-        .ok_or(TrialError::NoFreeTruth)
+    draw_truth(
+        &problem.space,
+        &setup.robot,
+        &setup.world,
+        &setup.start,
+        &mut rng,
+        TRUTH_ATTEMPTS,
+    )
+    .ok_or(TrialError::NoFreeTruth)
 }
 
 /// One finished trial.
@@ -103,7 +117,12 @@ impl TrialResult {
 }
 
 /// Runs trial `trial` of a run seeded with `seed`.
-pub fn run_trial(problem: &Problem, params: &Params, seed: u64, trial: usize) -> Result<TrialResult, TrialError> {
+pub fn run_trial(
+    problem: &Problem,
+    params: &Params,
+    seed: u64,
+    trial: usize,
+) -> Result<TrialResult, TrialError> {
     let seeds = TrialSeeds::new(seed, trial);
     let truth = trial_truth(problem, seeds.truth)?;
     let setup = &problem.setup;
@@ -137,7 +156,10 @@ pub fn run_trial(problem: &Problem, params: &Params, seed: u64, trial: usize) ->
             Action::MoveTo(target) => {
                 let moved = plant.execute(&target);
                 test_length += f64::from(moved.travelled);
-                if let Some(end) = identifier.observe(moved.collided, &moved.reading).map_err(TrialError::Identifier)? {
+                if let Some(end) = identifier
+                    .observe(moved.collided, &moved.reading)
+                    .map_err(TrialError::Identifier)?
+                {
                     by_iteration.push(problem.space.wrong_elements(&end.fittest, &truth));
                 }
             }
@@ -184,18 +206,32 @@ impl Stat {
         let values: Vec<f64> = values.into_iter().collect();
         let n = values.len() as f64;
         if values.is_empty() {
-            return Stat { mean: f64::NAN, std: f64::NAN };
+            return Stat {
+                mean: f64::NAN,
+                std: f64::NAN,
+            };
         }
         let mean = values.iter().sum::<f64>() / n;
-        let var = if values.len() > 1 { values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0) } else { 0.0 };
-        Stat { mean, std: var.sqrt() }
+        let var = if values.len() > 1 {
+            values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)
+        } else {
+            0.0
+        };
+        Stat {
+            mean,
+            std: var.sqrt(),
+        }
     }
 }
 
 impl fmt::Display for Stat {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let precision = f.precision().unwrap_or(2);
-        write!(f, "{:.*} ± {:.*}", precision, self.mean, precision, self.std)
+        write!(
+            f,
+            "{:.*} ± {:.*}",
+            precision, self.mean, precision, self.std
+        )
     }
 }
 
@@ -230,19 +266,34 @@ pub struct Summary {
 }
 
 impl Summary {
-    pub fn new(problem: &Problem, params: &Params, seed: u64, results: &[TrialResult], wall_s: f64) -> Summary {
+    pub fn new(
+        problem: &Problem,
+        params: &Params,
+        seed: u64,
+        results: &[TrialResult],
+        wall_s: f64,
+    ) -> Summary {
         let trials = results.len();
         let models = Stat::of(results.iter().map(|r| r.outcome.models_examined as f64));
         let tests = Stat::of(results.iter().map(|r| f64::from(r.outcome.tests)));
         let total_tests: f64 = results.iter().map(|r| f64::from(r.outcome.tests)).sum();
-        let total_collisions: f64 = results.iter().map(|r| f64::from(r.outcome.collisions)).sum();
+        let total_collisions: f64 = results
+            .iter()
+            .map(|r| f64::from(r.outcome.collisions))
+            .sum();
         let total_length: f64 = results.iter().map(|r| r.test_length).sum();
         let iterations = params.max_iterations as usize;
         let curve = (0..iterations)
             .map(|i| {
                 let sum: usize = results
                     .iter()
-                    .map(|r| r.fittest_wrong_by_iteration.get(i).or(r.fittest_wrong_by_iteration.last()).copied().unwrap_or(0))
+                    .map(|r| {
+                        r.fittest_wrong_by_iteration
+                            .get(i)
+                            .or(r.fittest_wrong_by_iteration.last())
+                            .copied()
+                            .unwrap_or(0)
+                    })
                     .sum();
                 sum as f64 / trials.max(1) as f64
             })
@@ -254,7 +305,8 @@ impl Summary {
             alpha: params.selection.proposals,
             trials,
             seed,
-            success_rate: results.iter().filter(|r| r.success()).count() as f64 / trials.max(1) as f64,
+            success_rate: results.iter().filter(|r| r.success()).count() as f64
+                / trials.max(1) as f64,
             h_abs: Stat::of(results.iter().map(|r| r.wrong_elements as f64)),
             model_rate: models.mean / problem.space.size() as f64,
             model_space_size: problem.space.size(),
@@ -264,8 +316,14 @@ impl Summary {
             test_length_per_test: total_length / total_tests.max(1.0),
             collision_rate: total_collisions / total_tests.max(1.0),
             iterations: Stat::of(results.iter().map(|r| f64::from(r.outcome.iterations))),
-            confident_fired: results.iter().filter(|r| r.confident_verdict().is_some()).count(),
-            confident_agreed: results.iter().filter(|r| r.confident_verdict() == Some(true)).count(),
+            confident_fired: results
+                .iter()
+                .filter(|r| r.confident_verdict().is_some())
+                .count(),
+            confident_agreed: results
+                .iter()
+                .filter(|r| r.confident_verdict() == Some(true))
+                .count(),
             reexamined: results.iter().map(|r| r.outcome.evolution.reexamined).sum(),
             wall_s,
             mean_fittest_wrong_by_iteration: curve,

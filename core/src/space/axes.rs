@@ -31,8 +31,15 @@ impl AxesSpace {
         if unknown == 0 {
             return Err(SpaceError::Empty);
         }
-        let size = 3u64.checked_pow(unknown as u32).ok_or(SpaceError::TooLarge)?;
-        Ok(AxesSpace { nominal, known: mask, unknown, size })
+        let size = 3u64
+            .checked_pow(unknown as u32)
+            .ok_or(SpaceError::TooLarge)?;
+        Ok(AxesSpace {
+            nominal,
+            known: mask,
+            unknown,
+            size,
+        })
     }
 
     fn is_known(&self, position: usize) -> bool {
@@ -77,7 +84,9 @@ impl ModelSpace for AxesSpace {
             return None;
         }
         let mut rank = 0u64;
-        for (position, (slot, nominal)) in model.slots().iter().zip(self.nominal.slots()).enumerate() {
+        for (position, (slot, nominal)) in
+            model.slots().iter().zip(self.nominal.slots()).enumerate()
+        {
             if slot.module != nominal.module {
                 return None;
             }

@@ -11,9 +11,9 @@ mod order;
 pub use axes::AxesSpace;
 pub use order::OrderSpace;
 
-use crate::kinematics::Model;
 #[cfg(test)]
 use crate::kinematics::Axis;
+use crate::kinematics::Model;
 use rand_core::Rng;
 
 /// Why a model space could not be built for a robot.
@@ -31,7 +31,9 @@ impl core::fmt::Display for SpaceError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
             SpaceError::TooLarge => f.write_str("the model space has more than 2^64 models"),
-            SpaceError::UnknownPosition { position } => write!(f, "chain position {position} does not exist"),
+            SpaceError::UnknownPosition { position } => {
+                write!(f, "chain position {position} does not exist")
+            }
             SpaceError::Empty => f.write_str("nothing is unknown: the model space has one model"),
         }
     }

@@ -32,7 +32,11 @@ impl OrderSpace {
         if size <= 1 {
             return Err(SpaceError::Empty);
         }
-        Ok(OrderSpace { nominal: Model::nominal(robot), arms, size })
+        Ok(OrderSpace {
+            nominal: Model::nominal(robot),
+            arms,
+            size,
+        })
     }
 
     /// Each module's axis as built: it travels with the module.
@@ -62,7 +66,9 @@ impl ModelSpace for OrderSpace {
         let mut model = self.nominal;
         let slots = model.slots_mut();
         for &(first, len) in &self.arms {
-            let Some(arm) = slots.get_mut(first..first + len) else { continue };
+            let Some(arm) = slots.get_mut(first..first + len) else {
+                continue;
+            };
             for i in (1..len).rev() {
                 arm.swap(i, below(rng, i + 1));
             }
@@ -74,7 +80,9 @@ impl ModelSpace for OrderSpace {
         let mut child = *parent;
         let slots = child.slots_mut();
         for &(first, len) in &self.arms {
-            let Some(arm) = slots.get_mut(first..first + len) else { continue };
+            let Some(arm) = slots.get_mut(first..first + len) else {
+                continue;
+            };
             let p = 1.0 / len as f32;
             for i in 0..len {
                 if len > 1 && chance(rng, p) {
@@ -102,8 +110,12 @@ impl ModelSpace for OrderSpace {
             let mut seen = [false; MAX_MODULES];
             let mut code: u64 = 0;
             for (i, slot) in arm.iter().enumerate() {
-                let local = usize::from(slot.module).checked_sub(first).filter(|&m| m < len)?;
-                if seen.get(local).copied().unwrap_or(true) || slot.axis != self.axis_of(slot.module) {
+                let local = usize::from(slot.module)
+                    .checked_sub(first)
+                    .filter(|&m| m < len)?;
+                if seen.get(local).copied().unwrap_or(true)
+                    || slot.axis != self.axis_of(slot.module)
+                {
                     return None;
                 }
                 let smaller_unseen = seen.iter().take(local).filter(|s| !**s).count() as u64;
@@ -136,7 +148,9 @@ impl ModelSpace for OrderSpace {
             let mut unused = [true; MAX_MODULES];
             for i in 0..len {
                 let digit = *digits.get(i)?;
-                let local = (0..len).filter(|&m| unused.get(m).copied().unwrap_or(false)).nth(digit)?;
+                let local = (0..len)
+                    .filter(|&m| unused.get(m).copied().unwrap_or(false))
+                    .nth(digit)?;
                 *unused.get_mut(local)? = false;
                 model.slots_mut().get_mut(first + i)?.module = (first + local) as u8;
             }

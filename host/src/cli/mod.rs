@@ -44,9 +44,11 @@ impl Cli {
 /// A progress bar on stderr (hidden when stderr is not a terminal).
 pub(crate) fn progress_bar(len: u64, label: &str) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(len);
-    let style = indicatif::ProgressStyle::with_template("{prefix:>16} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}")
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-        .progress_chars("=> ");
+    let style = indicatif::ProgressStyle::with_template(
+        "{prefix:>16} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}",
+    )
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+    .progress_chars("=> ");
     bar.set_style(style);
     bar.set_prefix(label.to_string());
     bar
@@ -54,5 +56,7 @@ pub(crate) fn progress_bar(len: u64, label: &str) -> indicatif::ProgressBar {
 
 /// A rayon pool of `threads` threads (0: one per core).
 pub(crate) fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, CliError> {
-    Ok(rayon::ThreadPoolBuilder::new().num_threads(threads).build()?)
+    Ok(rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?)
 }
