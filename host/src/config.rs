@@ -899,10 +899,12 @@ mod tests {
         path
     }
 
+    fn embedded(name: &str) -> &'static str {
+        EMBEDDED.iter().find(|(n, _)| *n == name).unwrap().1
+    }
+
     fn shipped_problem() -> String {
-        EMBEDDED[4]
-            .1
-            .replace("robot = \"arm4.toml\"", "robot = \"robot.toml\"")
+        embedded("arm4-order.toml").replace("robot = \"arm4.toml\"", "robot = \"robot.toml\"")
     }
 
     fn load_error(name: &str, problem: &str, robot: Option<&str>) -> ConfigError {
