@@ -29,8 +29,7 @@
 //!
 //! Memory: a `Predictor<P, C>` holds `48·C` bytes of pool, 2.8 KB of posed
 //! arm, 1.1 KB of screened obstacles and about 52 bytes per member of
-//! capacity `P`. [`crate::select::select_test`] keeps one on the stack:
-//! 33 KB for the Baxter problem (`P = 90`, `C = 512`).
+//! capacity `P`: 21 KB for the Baxter problem (`P = 90`, `C = 256`).
 //!
 //! Not here: which models to predict, along which paths, from how many
 //! samples ([`crate::select`]).
@@ -721,19 +720,6 @@ mod tests {
             assert_covered(&seen, false, false);
             assert_eq!(seen.across, 0);
         }
-    }
-
-    #[test]
-    fn the_predictor_of_the_baxter_problem_takes_a_few_tens_of_kb() {
-        let size = size_of::<Predictor<'static, 90, { crate::select::POOL_CAPSULES }>>();
-        std::println!(
-            "size_of::<Predictor<90, {}>>() = {size} bytes (pool {}, arm stack {}, screened world {})",
-            crate::select::POOL_CAPSULES,
-            size_of::<heapless::Vec<PosedCapsule, { crate::select::POOL_CAPSULES }>>(),
-            size_of::<ArmStack>(),
-            size_of::<ScreenedWorld<'static>>(),
-        );
-        assert!(size < 36 * 1024, "{size} bytes");
     }
 
     /// Random sets of links, near the origin and 1 km from it, from

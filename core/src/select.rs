@@ -9,8 +9,12 @@
 //!
 //! The predictions are [`crate::predict`]'s: the verdicts of
 //! [`crate::collision::model_collides`], with the work shared between models
-//! that share arms. [`select_test`] keeps its [`Predictor`] on the stack
-//! (33 KB for μ+λ = 90; see [`POOL_CAPSULES`]).
+//! that share arms.
+//!
+//! Stack: [`select_test`] keeps its [`Predictor`] (21 KB for μ+λ = 90, see
+//! [`POOL_CAPSULES`]) and two sets of check points (13.6 KB each, for
+//! [`MAX_SAMPLES`] × [`MAX_PATH_CHECKS`] points) on the stack: 49 KB for the
+//! Baxter problem, besides the identifier itself.
 
 use crate::evolve::Population;
 use crate::kinematics::{JointMotions, JointVector, PosedRobot, Robot};
@@ -24,8 +28,9 @@ pub const MAX_SAMPLES: usize = 8;
 /// Most points checked along one sampled path.
 pub const MAX_PATH_CHECKS: usize = 8;
 /// Posed capsules a prediction keeps for the cross-arm checks (see
-/// [`crate::predict`]): 24 KB, room for 56 distinct arms of Baxter.
-pub const POOL_CAPSULES: usize = 512;
+/// [`crate::predict`]): 12 KB, room for 28 distinct free arms of Baxter.
+/// On the Baxter order problem 512 is no faster, 128 is 10 % slower.
+pub const POOL_CAPSULES: usize = 256;
 
 /// The joint-sensor PDF about a commanded position: where the joint may
 /// really be when its encoder reads the command.
@@ -795,5 +800,19 @@ mod tests {
             contacts > 300 && spread > 20,
             "premise: {contacts} contacts, {spread} spread"
         );
+    }
+
+    #[test]
+    fn the_selection_of_the_baxter_problem_takes_a_few_tens_of_kb_of_stack() {
+        let predictor = size_of::<Predictor<'static, 90, POOL_CAPSULES>>();
+        let points = size_of::<CheckPoints>();
+        let proposals = size_of::<Proposal>();
+        let total = predictor + 2 * (points + proposals);
+        std::println!(
+            "select_test for P = 90: predictor {predictor} bytes (pool {}), check points {points} \
+             and proposal {proposals} bytes twice: {total} bytes",
+            size_of::<heapless::Vec<crate::kinematics::PosedCapsule, POOL_CAPSULES>>(),
+        );
+        assert!(predictor < 22 * 1024 && total < 50 * 1024, "{total} bytes");
     }
 }
