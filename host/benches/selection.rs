@@ -14,11 +14,10 @@
 //! at up to `path_checks` points (a path stops at its first contact).
 
 use bodyschema::config::Problem;
-use bodyschema::simulate::{HostIdentifier, TrialSeeds, trial_truth};
+use bodyschema::simulate::Trial;
 use bodyschema_core::evolve::Population;
-use bodyschema_core::identify::{Action, Identifier, Params, StopRule};
+use bodyschema_core::identify::{Action, Params, StopRule};
 use bodyschema_core::kinematics::{JointVector, PosedRobot};
-use bodyschema_core::plant::Plant;
 use bodyschema_core::select::select_test;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use rand_core::SeedableRng;
@@ -43,31 +42,11 @@ fn mid_run(
     let mut params = problem
         .params(StopRule::Truth)
         .map_err(|(key, message)| format!("{key}: {message}"))?;
-    let seeds = TrialSeeds::new(problem.simulation.seed, 0);
-    let truth = trial_truth(&problem, seeds.truth)?;
-    let setup = &problem.setup;
-    let mut plant = Plant::new(
-        setup.robot.clone(),
-        setup.world.clone(),
-        truth,
-        setup.start,
-        problem.simulation.plant_increment,
-        problem.sensor_pdf(),
-        seeds.plant,
-    )
-    .map_err(|e| format!("{e:?}"))?;
-    let mut identifier: Box<HostIdentifier> = Box::new(
-        Identifier::new(
-            setup.robot.clone(),
-            setup.world.clone(),
-            problem.space.clone(),
-            params,
-            setup.start,
-            seeds.identifier,
-            Some(truth),
-        )
-        .map_err(|e| format!("{e}"))?,
-    );
+    let Trial {
+        mut plant,
+        mut identifier,
+        ..
+    } = Trial::new(&problem, &params, problem.simulation.seed, 0)?;
     for _ in 0..WARM_TESTS {
         let Action::MoveTo(target) = identifier.next_action() else {
             return Err("the trial finished before the population was taken".into());

@@ -9,9 +9,9 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)]
 
 use bodyschema::config::Problem;
-use bodyschema::simulate::{HostIdentifier, TrialSeeds, trial_truth};
+use bodyschema::simulate::{Trial, TrialSeeds, trial_truth};
 use bodyschema_core::collision::model_collides;
-use bodyschema_core::identify::{Action, Identifier, StopRule};
+use bodyschema_core::identify::{Action, StopRule};
 use bodyschema_core::kinematics::{JointMotions, JointVector, Model, PosedRobot};
 use bodyschema_core::plant::Plant;
 use bodyschema_core::random::uniform;
@@ -49,30 +49,11 @@ fn main() {
 
     let (mut tests, mut misses) = (0usize, [0usize; 3]);
     for trial in 0..trials {
-        let seeds = TrialSeeds::new(1, trial);
-        let truth = trial_truth(&problem, seeds.truth).unwrap();
-        let mut plant = Plant::new(
-            s.robot.clone(),
-            s.world.clone(),
+        let Trial {
             truth,
-            s.start,
-            problem.simulation.plant_increment,
-            problem.sensor_pdf(),
-            seeds.plant,
-        )
-        .unwrap();
-        let mut id: Box<HostIdentifier> = Box::new(
-            Identifier::new(
-                s.robot.clone(),
-                s.world.clone(),
-                problem.space.clone(),
-                params,
-                s.start,
-                seeds.identifier,
-                Some(truth),
-            )
-            .unwrap(),
-        );
+            mut plant,
+            identifier: mut id,
+        } = Trial::new(&problem, &params, 1, trial).unwrap();
         while let Action::MoveTo(target) = id.next_action() {
             let q0 = *id.q0();
             let predicted =

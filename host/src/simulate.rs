@@ -116,6 +116,55 @@ impl TrialResult {
     }
 }
 
+/// Everything one trial runs: its hidden truth, the simulated robot and the
+/// identifier, seeded from the run's seed and the trial index.
+#[derive(Debug)]
+pub struct Trial {
+    pub truth: Model,
+    pub plant: Plant,
+    pub identifier: Box<HostIdentifier>,
+}
+
+impl Trial {
+    pub fn new(
+        problem: &Problem,
+        params: &Params,
+        seed: u64,
+        trial: usize,
+    ) -> Result<Trial, TrialError> {
+        let seeds = TrialSeeds::new(seed, trial);
+        let truth = trial_truth(problem, seeds.truth)?;
+        let setup = &problem.setup;
+        let plant = Plant::new(
+            setup.robot.clone(),
+            setup.world.clone(),
+            truth,
+            setup.start,
+            problem.simulation.plant_increment,
+            problem.sensor_pdf(),
+            seeds.plant,
+        )
+        .map_err(TrialError::Plant)?;
+        let identifier = Box::new(
+            Identifier::new(
+                setup.robot.clone(),
+                setup.world.clone(),
+                problem.space.clone(),
+                *params,
+                setup.start,
+                seeds.identifier,
+                Some(truth),
+            )
+            .map_err(TrialError::Identifier)?,
+        );
+        Ok(Trial {
+            truth,
+            plant,
+            identifier,
+        })
+    }
+}
+
 /// Runs trial `trial` of a run seeded with `seed`.
 pub fn run_trial(
     problem: &Problem,
@@ -123,31 +172,11 @@ pub fn run_trial(
     seed: u64,
     trial: usize,
 ) -> Result<TrialResult, TrialError> {
-    let seeds = TrialSeeds::new(seed, trial);
-    let truth = trial_truth(problem, seeds.truth)?;
-    let setup = &problem.setup;
-    let mut plant = Plant::new(
-        setup.robot.clone(),
-        setup.world.clone(),
+    let Trial {
         truth,
-        setup.start,
-        problem.simulation.plant_increment,
-        problem.sensor_pdf(),
-        seeds.plant,
-    )
-    .map_err(TrialError::Plant)?;
-    let mut identifier: Box<HostIdentifier> = Box::new(
-        Identifier::new(
-            setup.robot.clone(),
-            setup.world.clone(),
-            problem.space.clone(),
-            *params,
-            setup.start,
-            seeds.identifier,
-            Some(truth),
-        )
-        .map_err(TrialError::Identifier)?,
-    );
+        mut plant,
+        mut identifier,
+    } = Trial::new(problem, params, seed, trial)?;
     let mut test_length = 0.0f64;
     let mut by_iteration = Vec::new();
     let outcome = loop {
