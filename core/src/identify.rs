@@ -223,7 +223,7 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
                 capacity: B,
             });
         }
-        check_params(&params)?;
+        params.check()?;
         if truth.is_some_and(|t| space.rank(&t).is_none()) {
             return Err(Error::TruthNotInSpace);
         }
@@ -469,7 +469,16 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
     }
 }
 
-fn check_params(params: &Params) -> Result<(), Error> {
+impl Params {
+    /// Checks every parameter's range except the population's (which
+    /// depends on the capacity `P`; [`Identifier::new`] checks it). An
+    /// [`Error::Parameter`] message starts with the parameter's name.
+    pub fn check(&self) -> Result<(), Error> {
+        check_ranges(self)
+    }
+}
+
+fn check_ranges(params: &Params) -> Result<(), Error> {
     use crate::select::{MAX_PATH_CHECKS, MAX_SAMPLES};
     let s = &params.selection;
     let e = &params.evolution;

@@ -169,6 +169,20 @@ pub enum SpaceName {
     Axes,
 }
 
+/// The keys of `[algorithm]` the core range-checks.
+const ALGORITHM_KEYS: [&str; 10] = [
+    "algorithm.alpha",
+    "algorithm.beta",
+    "algorithm.gamma",
+    "algorithm.step_size",
+    "algorithm.path_checks",
+    "algorithm.tests_per_iteration",
+    "algorithm.max_iterations",
+    "algorithm.tournament",
+    "algorithm.seed_probability",
+    "algorithm.max_redraws",
+];
+
 /// The method's parameters (Table I and Algorithm 1).
 #[derive(Deserialize, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -604,52 +618,7 @@ impl Problem {
             ));
         }
         let gamma = a.gamma.unwrap_or((a.population / 3).max(1));
-        if gamma == 0 || gamma > a.population {
-            return Err((
-                "algorithm.gamma",
-                format!(
-                    "expected 1..={} (the population), found {gamma}",
-                    a.population
-                ),
-            ));
-        }
-        if a.alpha == 0 {
-            return Err(("algorithm.alpha", "expected at least 1".into()));
-        }
-        if !(1..=bodyschema_core::select::MAX_SAMPLES).contains(&a.beta) {
-            return Err((
-                "algorithm.beta",
-                format!("expected 1..={}", bodyschema_core::select::MAX_SAMPLES),
-            ));
-        }
-        if !(1..=bodyschema_core::select::MAX_PATH_CHECKS).contains(&a.path_checks) {
-            return Err((
-                "algorithm.path_checks",
-                format!("expected 1..={}", bodyschema_core::select::MAX_PATH_CHECKS),
-            ));
-        }
-        if !(a.step_size.is_finite() && a.step_size > 0.0) {
-            return Err(("algorithm.step_size", "expected a positive number".into()));
-        }
-        if !(0.0..=1.0).contains(&a.seed_probability) {
-            return Err((
-                "algorithm.seed_probability",
-                "expected a probability in [0, 1]".into(),
-            ));
-        }
-        if a.tests_per_iteration == 0 || a.max_iterations == 0 {
-            return Err((
-                "algorithm.tests_per_iteration",
-                "tests_per_iteration and max_iterations must be at least 1".into(),
-            ));
-        }
-        if a.tournament == Some(0) || a.max_redraws == 0 {
-            return Err((
-                "algorithm.tournament",
-                "tournament and max_redraws must be at least 1".into(),
-            ));
-        }
-        Ok(Params {
+        let params = Params {
             population: a.population,
             evolution: EvolutionParams {
                 children_per_parent: a.children_per_parent,
@@ -669,7 +638,23 @@ impl Problem {
             max_iterations: a.max_iterations,
             confirm_tests: a.confirm_tests.unwrap_or(3 * a.tests_per_iteration),
             stop_rule,
-        })
+        };
+        // The core checks the ranges; its messages start with the name.
+        params.check().map_err(|e| {
+            let message = match e {
+                bodyschema_core::identify::Error::Parameter(message) => message,
+                _ => "out of range",
+            };
+            let key = ALGORITHM_KEYS
+                .iter()
+                .find(|key| {
+                    message.starts_with(&format!("{} ", key.trim_start_matches("algorithm.")))
+                })
+                .copied()
+                .unwrap_or("algorithm");
+            (key, message.to_string())
+        })?;
+        Ok(params)
     }
 
     pub fn sensor_pdf(&self) -> SensorPdf {
