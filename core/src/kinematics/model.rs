@@ -54,6 +54,18 @@ impl Model {
         self.len == 0
     }
 
+    /// Positions where `same` says the slots of `self` and `other` differ,
+    /// plus the difference in length.
+    pub fn count_differing(&self, other: &Model, same: impl Fn(&Slot, &Slot) -> bool) -> usize {
+        let differing = self
+            .slots()
+            .iter()
+            .zip(other.slots())
+            .filter(|(a, b)| !same(a, b))
+            .count();
+        differing + self.len().abs_diff(other.len())
+    }
+
     /// The slot at chain position `position`.
     pub fn slot(&self, position: usize) -> Option<Slot> {
         self.slots().get(position).copied()

@@ -117,12 +117,6 @@ impl ModelSpace for AxesSpace {
     }
 
     fn wrong_elements(&self, model: &Model, reference: &Model) -> usize {
-        let differing = model
-            .slots()
-            .iter()
-            .zip(reference.slots())
-            .filter(|(a, b)| a.axis != b.axis)
-            .count();
-        differing + model.len().abs_diff(reference.len())
+        model.count_differing(reference, |a, b| a.axis == b.axis)
     }
 }

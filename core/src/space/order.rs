@@ -160,12 +160,6 @@ impl ModelSpace for OrderSpace {
     }
 
     fn wrong_elements(&self, model: &Model, reference: &Model) -> usize {
-        let differing = model
-            .slots()
-            .iter()
-            .zip(reference.slots())
-            .filter(|(a, b)| a.module != b.module)
-            .count();
-        differing + model.len().abs_diff(reference.len())
+        model.count_differing(reference, |a, b| a.module == b.module)
     }
 }
