@@ -7,12 +7,23 @@
 //! (Algorithm 1 and eq. 4), then checks the stop rules, then evolves the
 //! population (section III-A).
 //!
-//! Stop rules, both always evaluated and reported:
+//! Two strategies sit behind the one API: [`Strategy::Paper`], the paper's
+//! evolution strategy with Algorithm 1, and [`Strategy::Exact`]
+//! ([`crate::exact`]), which scores every candidate of each arm over every
+//! test and falls back to the paper's method for spaces too large for its
+//! capacity `E`.
+//!
+//! Stop rules, both always evaluated and reported, at the end of each
+//! iteration:
 //! - truth (simulation only): the fittest model equals the hidden truth;
-//! - confident (needs no truth): the same model has been the unique fittest
-//!   with no missed prediction for `confirm_tests` consecutive tests.
+//! - confident (needs no truth): for the paper's strategy, the same model
+//!   has been the unique fittest with no missed prediction for
+//!   `confirm_tests` consecutive tests; for the exact strategy, the
+//!   identified model's posterior has reached `exact.confidence` (checked
+//!   after every test).
 
 use crate::evolve::{EvolutionParams, EvolutionStats, ModelBank, Population, evolve};
+use crate::exact::{Exact, ExactParams, ExactTest};
 use crate::kinematics::{JointVector, Model, PosedRobot, Robot};
 use crate::select::{SelectParams, Selection, select_test};
 use crate::space::ModelSpace;
@@ -32,6 +43,22 @@ pub struct Params {
     /// Tests the confident rule needs (0 disables it).
     pub confirm_tests: u32,
     pub stop_rule: StopRule,
+    pub strategy: Strategy,
+    /// The exact strategy's parameters (its motions use
+    /// `selection.step_size`).
+    pub exact: ExactParams,
+}
+
+/// How candidates are searched and tests chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Strategy {
+    /// The paper's: a (μ+λ) evolution strategy scored on the last
+    /// iteration's tests, tests by Algorithm 1.
+    Paper,
+    /// Every candidate of each arm scored over all tests, tests chosen for
+    /// their expected information ([`crate::exact`]); the paper's method
+    /// where the space does not fit.
+    Exact,
 }
 
 /// Which rule ends the run. Both are reported either way.
@@ -132,6 +159,8 @@ pub enum StopReason {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Outcome {
     pub reason: StopReason,
+    /// The strategy that ran (the paper's where the exact one does not fit).
+    pub strategy: Strategy,
     /// φ_g: the fittest model of the last iteration.
     pub fittest: Model,
     pub iterations: u32,
@@ -143,6 +172,8 @@ pub struct Outcome {
     pub truth_found_at: Option<u32>,
     /// The first time the confident rule fired: iteration and model.
     pub confident: Option<(u32, Model)>,
+    /// Tests performed when the confident rule first fired.
+    pub confident_tests: Option<u32>,
     pub evolution: EvolutionStats,
 }
 
@@ -158,13 +189,30 @@ pub struct IterationEnd {
 #[derive(Clone, Debug)]
 enum State<const P: usize> {
     Ready,
-    Moving(Selection<P>),
+    Moving(Pending<P>),
     Finished(StopReason),
 }
 
-/// The identifier for a population of at most `P` models and a bank of `B`.
+/// The test being made, as the strategy chose it.
 #[derive(Clone, Debug)]
-pub struct Identifier<S, const P: usize, const B: usize> {
+enum Pending<const P: usize> {
+    Evolution(Selection<P>),
+    Exact(ExactTest),
+}
+
+impl<const P: usize> Pending<P> {
+    fn target(&self) -> JointVector {
+        match self {
+            Pending::Evolution(selection) => selection.target,
+            Pending::Exact(test) => test.target,
+        }
+    }
+}
+
+/// The identifier for a population of at most `P` models and a bank of `B`
+/// (the paper's strategy), or `E` candidates over all arms (the exact one).
+#[derive(Clone, Debug)]
+pub struct Identifier<S, const P: usize, const B: usize, const E: usize> {
     robot: Robot,
     world: World,
     space: S,
@@ -172,6 +220,8 @@ pub struct Identifier<S, const P: usize, const B: usize> {
     truth: Option<Model>,
     population: Population<P>,
     bank: ModelBank<B>,
+    /// The exact strategy's scores; `None` runs the paper's strategy.
+    exact: Option<Exact<E>>,
     rng: Xoshiro256PlusPlus,
     scratch: PosedRobot,
     q0: JointVector,
@@ -182,12 +232,13 @@ pub struct Identifier<S, const P: usize, const B: usize> {
     collisions: u32,
     truth_found_at: Option<u32>,
     confident: Option<(u32, Model)>,
+    confident_tests: Option<u32>,
     leader: Option<(u64, u32)>,
     last_fittest: Option<Model>,
     evolution: EvolutionStats,
 }
 
-impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
+impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S, P, B, E> {
     /// A new run from the start configuration `start`. `truth` is the hidden
     /// true model, known only in simulation.
     pub fn new(
@@ -233,6 +284,10 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
         if !robot.within_limits(&start) {
             return Err(Error::StartOutsideLimits);
         }
+        let exact = match params.strategy {
+            Strategy::Exact => Exact::new(&space, &robot, params.exact),
+            Strategy::Paper => None,
+        };
         let mut identifier = Identifier {
             robot,
             world,
@@ -241,6 +296,7 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
             truth,
             population: Population::new(),
             bank: ModelBank::new(),
+            exact,
             rng: Xoshiro256PlusPlus::seed_from_u64(seed),
             scratch: PosedRobot::default(),
             q0: start,
@@ -251,11 +307,14 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
             collisions: 0,
             truth_found_at: None,
             confident: None,
+            confident_tests: None,
             leader: None,
             last_fittest: None,
             evolution: EvolutionStats::default(),
         };
-        identifier.seed_population();
+        if identifier.exact.is_none() {
+            identifier.seed_population();
+        }
         Ok(identifier)
     }
 
@@ -288,8 +347,20 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
     pub fn next_action(&mut self) -> Action {
         match &self.state {
             State::Finished(reason) => Action::Finished(self.outcome_with(*reason)),
-            State::Moving(selection) => Action::MoveTo(selection.target),
+            State::Moving(pending) => Action::MoveTo(pending.target()),
             State::Ready => {
+                if let Some(exact) = &self.exact {
+                    let test = exact.select(
+                        &self.space,
+                        &self.robot,
+                        &self.world,
+                        &self.q0,
+                        self.params.selection.step_size,
+                        &mut self.rng,
+                    );
+                    self.state = State::Moving(Pending::Exact(test));
+                    return Action::MoveTo(test.target);
+                }
                 let selection = select_test(
                     &self.robot,
                     &self.world,
@@ -300,7 +371,7 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
                     &mut self.scratch,
                 );
                 let target = selection.target;
-                self.state = State::Moving(selection);
+                self.state = State::Moving(Pending::Evolution(selection));
                 Action::MoveTo(target)
             }
         }
@@ -314,22 +385,77 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
         collided: bool,
         reading: &JointVector,
     ) -> Result<Option<IterationEnd>, Error> {
-        let State::Moving(selection) = &self.state else {
+        let State::Moving(pending) = &self.state else {
             return Err(Error::NotMoving);
         };
         if reading.len() != self.robot.module_count() || !reading.is_finite() {
             return Err(Error::BadReading);
         }
-        self.population.record(collided, &selection.predicted);
+        match (pending, &mut self.exact) {
+            (Pending::Evolution(selection), _) => {
+                self.population.record(collided, &selection.predicted)
+            }
+            (Pending::Exact(test), Some(exact)) => exact.observe(
+                &self.space,
+                &self.robot,
+                &self.world,
+                &self.q0,
+                test,
+                collided,
+            ),
+            (Pending::Exact(_), None) => {}
+        }
         self.q0 = self.robot.clamp(reading);
         self.tests = self.tests.saturating_add(1);
         self.collisions = self.collisions.saturating_add(u32::from(collided));
         self.test_in_iteration += 1;
         self.state = State::Ready;
+        if self.exact.is_some() {
+            return Ok(self.after_exact_test());
+        }
         if self.test_in_iteration < self.params.tests_per_iteration {
             return Ok(None);
         }
         Ok(self.end_iteration())
+    }
+
+    /// The exact strategy after each test: the confident rule, then the end
+    /// of an iteration.
+    fn after_exact_test(&mut self) -> Option<IterationEnd> {
+        let exact = self.exact.as_ref()?;
+        let best = exact.best(&self.space)?;
+        if self.confident.is_none() && exact.confident() {
+            self.confident = Some((self.iteration, best));
+            self.confident_tests = Some(self.tests);
+        }
+        let confident_stop =
+            self.params.stop_rule == StopRule::Confident && self.confident.is_some();
+        if !confident_stop && self.test_in_iteration < self.params.tests_per_iteration {
+            return None;
+        }
+        let end = IterationEnd {
+            iteration: self.iteration,
+            fittest: best,
+            fittest_error: exact.best_mismatches() as f32,
+        };
+        self.last_fittest = Some(best);
+        if self.truth_found_at.is_none() && self.truth == Some(best) {
+            self.truth_found_at = Some(self.iteration);
+        }
+        let stop = match self.params.stop_rule {
+            _ if confident_stop => Some(StopReason::Confident),
+            StopRule::Truth if self.truth_found_at.is_some() => Some(StopReason::FoundTruth),
+            _ if self.iteration >= self.params.max_iterations => Some(StopReason::MaxIterations),
+            _ => None,
+        };
+        match stop {
+            Some(reason) => self.state = State::Finished(reason),
+            None => {
+                self.iteration += 1;
+                self.test_in_iteration = 0;
+            }
+        }
+        Some(end)
     }
 
     fn end_iteration(&mut self) -> Option<IterationEnd> {
@@ -401,6 +527,7 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
                 && let Some(model) = self.space.unrank(rank)
             {
                 self.confident = Some((self.iteration, model));
+                self.confident_tests = Some(self.tests);
             }
         }
     }
@@ -408,6 +535,7 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
     fn outcome_with(&self, reason: StopReason) -> Outcome {
         let fittest = self
             .last_fittest
+            .or_else(|| self.exact.as_ref().and_then(|e| e.best(&self.space)))
             .or_else(|| {
                 self.population
                     .fittest()
@@ -416,13 +544,21 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
             .unwrap_or_else(|| Model::nominal(&self.robot));
         Outcome {
             reason,
+            strategy: match self.exact {
+                Some(_) => Strategy::Exact,
+                None => Strategy::Paper,
+            },
             fittest,
             iterations: self.iteration,
             tests: self.tests,
             collisions: self.collisions,
-            models_examined: self.bank.len(),
+            models_examined: self
+                .exact
+                .as_ref()
+                .map_or(self.bank.len(), Exact::candidates),
             truth_found_at: self.truth_found_at,
             confident: self.confident,
+            confident_tests: self.confident_tests,
             evolution: self.evolution,
         }
     }
@@ -450,6 +586,11 @@ impl<S: ModelSpace, const P: usize, const B: usize> Identifier<S, P, B> {
 
     pub fn population(&self) -> &Population<P> {
         &self.population
+    }
+
+    /// The exact strategy's scores, when it runs.
+    pub fn exact(&self) -> Option<&Exact<E>> {
+        self.exact.as_ref()
     }
 
     pub fn robot(&self) -> &Robot {
@@ -538,7 +679,7 @@ mod tests {
     use crate::testing::{self, q};
     use std::vec::Vec;
 
-    type Small = Identifier<OrderSpace, 12, 256>;
+    type Small = Identifier<OrderSpace, 12, 256, 64>;
 
     fn params() -> Params {
         Params {
@@ -561,6 +702,8 @@ mod tests {
             max_iterations: 30,
             confirm_tests: 10,
             stop_rule: StopRule::Truth,
+            strategy: Strategy::Paper,
+            exact: ExactParams::DEFAULT,
         }
     }
 
@@ -859,7 +1002,7 @@ mod tests {
         params.population = 30;
         params.selection.judges = 30;
         let err =
-            Identifier::<OrderSpace, 48, 4096>::new(robot, world, space, params, start, 1, None)
+            Identifier::<OrderSpace, 48, 4096, 0>::new(robot, world, space, params, start, 1, None)
                 .err();
         assert_eq!(
             err,
@@ -903,7 +1046,7 @@ mod tests {
         params.max_iterations = 2;
         params.stop_rule = StopRule::Confident;
         let identifier =
-            Identifier::<OrderSpace, 24, 256>::new(robot, world, space, params, start, 1, None)
+            Identifier::<OrderSpace, 24, 256, 0>::new(robot, world, space, params, start, 1, None)
                 .unwrap();
         let mut ranks = identifier.population().ranks().to_vec();
         ranks.sort_unstable();
@@ -1011,9 +1154,9 @@ mod tests {
 
     #[test]
     fn identifier_size_for_baxter_order_fits_budget() {
-        let size = size_of::<Identifier<OrderSpace, 90, 4096>>();
+        let size = size_of::<Identifier<OrderSpace, 90, 4096, 0>>();
         std::println!(
-            "size_of::<Identifier<OrderSpace, 90, 4096>>() = {size} bytes \
+            "size_of::<Identifier<OrderSpace, 90, 4096, 0>>() = {size} bytes \
              (bank {}, population {}, robot {}, world {}, scratch {}, state {})",
             size_of::<ModelBank<4096>>(),
             size_of::<Population<90>>(),

@@ -22,6 +22,7 @@ extern crate std;
 pub mod capacity;
 pub mod collision;
 pub mod evolve;
+pub mod exact;
 pub mod geometry;
 pub mod identify;
 pub mod kinematics;

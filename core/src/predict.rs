@@ -119,12 +119,12 @@ impl<const P: usize> ArmPlan<P> {
 /// One arm posed along a slice, kept for the next slice that shares its
 /// start.
 #[derive(Clone, Debug)]
-struct ArmStack {
+pub(crate) struct ArmStack {
     /// `frames[p]`: the frame entering position `p`, before its joint motion.
     frames: [Pose; MAX_MODULES + 1],
     /// `starts[p]`: where the capsules of position `p` begin.
     starts: [u8; MAX_MODULES + 1],
-    capsules: heapless::Vec<PosedCapsule, MAX_CAPSULES>,
+    pub(crate) capsules: heapless::Vec<PosedCapsule, MAX_CAPSULES>,
     /// Positions posed, all free of contact.
     valid: usize,
     /// The position at which the posed prefix touched something.
@@ -132,7 +132,7 @@ struct ArmStack {
 }
 
 impl ArmStack {
-    fn new() -> Self {
+    pub(crate) fn new() -> Self {
         ArmStack {
             frames: [Pose::identity(); MAX_MODULES + 1],
             starts: [0; MAX_MODULES + 1],
@@ -142,7 +142,7 @@ impl ArmStack {
         }
     }
 
-    fn reset(&mut self, mount: Pose) {
+    pub(crate) fn reset(&mut self, mount: Pose) {
         if let Some(first) = self.frames.first_mut() {
             *first = mount;
         }
@@ -159,7 +159,7 @@ impl ArmStack {
     /// with the slots posed before (since the last reset), and tells whether
     /// they touch an obstacle or themselves. When they do not, `capsules`
     /// holds the whole posed slice.
-    fn advance(
+    pub(crate) fn advance(
         &mut self,
         robot: &Robot,
         world: &ScreenedWorld<'_>,
@@ -235,8 +235,8 @@ enum Posed {
 /// widened by [`REACH_MARGIN`] of their magnitude: when two slices' reaches
 /// are apart, no bounding sphere of one overlaps one of the other, however
 /// the overlap test rounds, so no capsule pair between them can touch.
-#[derive(Clone, Copy, Debug)]
-struct Reach {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Reach {
     lo: Vector,
     hi: Vector,
 }
@@ -245,7 +245,7 @@ struct Reach {
 const REACH_MARGIN: Real = 1e-4;
 
 impl Reach {
-    fn of(capsules: &[PosedCapsule]) -> Self {
+    pub(crate) fn of(capsules: &[PosedCapsule]) -> Self {
         let mut reach = Reach {
             lo: Vector::repeat(Real::INFINITY),
             hi: Vector::repeat(Real::NEG_INFINITY),
@@ -265,9 +265,17 @@ impl Reach {
         reach
     }
 
-    fn apart(&self, other: &Reach) -> bool {
+    pub(crate) fn apart(&self, other: &Reach) -> bool {
         let below = |a: &Reach, b: &Reach| a.hi.iter().zip(b.lo.iter()).any(|(h, l)| h < l);
         below(self, other) || below(other, self)
+    }
+
+    /// The box around both.
+    pub(crate) fn union(&self, other: &Reach) -> Reach {
+        Reach {
+            lo: self.lo.inf(&other.lo),
+            hi: self.hi.sup(&other.hi),
+        }
     }
 }
 

@@ -10,8 +10,9 @@
 
 use crate::space::AnySpace;
 use bodyschema_core::evolve::EvolutionParams;
+use bodyschema_core::exact::ExactParams;
 use bodyschema_core::geometry::{Capsule, Cuboid, HalfSpace, Point, Pose, Sphere, Vector};
-use bodyschema_core::identify::{Params, StopRule};
+use bodyschema_core::identify::{Params, StopRule, Strategy};
 use bodyschema_core::kinematics::{Arm, Axis, Joint, JointKind, JointVector, Link, Module, Robot};
 use bodyschema_core::select::{SelectParams, SensorPdf};
 use bodyschema_core::space::{AxesSpace, OrderSpace};
@@ -148,6 +149,8 @@ struct ProblemFile {
     problem: ProblemSection,
     algorithm: AlgorithmSection,
     #[serde(default)]
+    exact: ExactSection,
+    #[serde(default)]
     simulation: SimulationSection,
     #[serde(default)]
     bus: BusSection,
@@ -183,10 +186,22 @@ const ALGORITHM_KEYS: [&str; 10] = [
     "algorithm.max_redraws",
 ];
 
+/// The keys of `[exact]` the core range-checks.
+const EXACT_KEYS: [&str; 5] = [
+    "exact.proposals",
+    "exact.sample",
+    "exact.flip_probability",
+    "exact.confidence",
+    "exact.check_spacing",
+];
+
 /// The method's parameters (Table I and Algorithm 1).
 #[derive(Deserialize, Debug, Clone, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct AlgorithmSection {
+    /// `exact` (the default) or `paper`.
+    #[serde(default = "default_strategy")]
+    pub strategy: StrategyName,
     /// μ + λ.
     pub population: usize,
     /// λ/μ.
@@ -214,6 +229,72 @@ pub struct AlgorithmSection {
     /// Tests the confident stop rule needs; omitted: 3 iterations' worth.
     #[serde(default)]
     pub confirm_tests: Option<u32>,
+}
+
+/// The identification strategies, by config and command-line name.
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[serde(rename_all = "lowercase")]
+pub enum StrategyName {
+    /// Every candidate of each arm scored over all tests; tests chosen for
+    /// their expected information (the paper's method where the space is
+    /// too large).
+    Exact,
+    /// The paper's evolution strategy with Algorithm 1.
+    Paper,
+}
+
+impl StrategyName {
+    pub fn core(self) -> Strategy {
+        match self {
+            StrategyName::Exact => Strategy::Exact,
+            StrategyName::Paper => Strategy::Paper,
+        }
+    }
+}
+
+fn default_strategy() -> StrategyName {
+    StrategyName::Exact
+}
+
+/// The exact strategy's parameters; omitted keys take the core's defaults.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExactSection {
+    /// Motions proposed per test.
+    pub proposals: usize,
+    /// Candidates of the moving arm each proposal is judged on.
+    pub sample: usize,
+    /// ε: how often a contact flag (or the true model's prediction) is wrong.
+    pub flip_probability: f32,
+    /// Posterior of the identified model at which the confident rule fires.
+    pub confidence: f32,
+    /// Largest joint change between checked points of a path.
+    pub check_spacing: f32,
+}
+
+impl Default for ExactSection {
+    fn default() -> Self {
+        let d = ExactParams::DEFAULT;
+        ExactSection {
+            proposals: d.proposals,
+            sample: d.sample,
+            flip_probability: d.flip_probability,
+            confidence: d.confidence,
+            check_spacing: d.check_spacing,
+        }
+    }
+}
+
+impl ExactSection {
+    fn params(&self) -> ExactParams {
+        ExactParams {
+            proposals: self.proposals,
+            sample: self.sample,
+            flip_probability: self.flip_probability,
+            confidence: self.confidence,
+            check_spacing: self.check_spacing,
+        }
+    }
 }
 
 fn default_sensor_pdf() -> SensorPdfName {
@@ -542,6 +623,7 @@ pub struct Problem {
     pub space_name: SpaceName,
     pub space: AnySpace,
     pub algorithm: AlgorithmSection,
+    pub exact: ExactSection,
     pub simulation: SimulationSection,
     /// How to reach the modules over CAN.
     pub bus: BusSection,
@@ -582,6 +664,7 @@ impl Problem {
             space_name: file.problem.space,
             space,
             algorithm: file.algorithm,
+            exact: file.exact,
             simulation: file.simulation,
             bus: file.bus,
         };
@@ -638,7 +721,18 @@ impl Problem {
             max_iterations: a.max_iterations,
             confirm_tests: a.confirm_tests.unwrap_or(3 * a.tests_per_iteration),
             stop_rule,
+            strategy: a.strategy.core(),
+            exact: self.exact.params(),
         };
+        params.exact.check().map_err(|message| {
+            let name = message.split(' ').next().unwrap_or_default();
+            let key = EXACT_KEYS
+                .iter()
+                .find(|key| key.trim_start_matches("exact.") == name)
+                .copied()
+                .unwrap_or("exact");
+            (key, message.to_string())
+        })?;
         // The core checks the ranges; its messages start with the name.
         params.check().map_err(|e| {
             let message = match e {

@@ -16,9 +16,13 @@ use std::fmt;
 pub const POPULATION_CAPACITY: usize = 256;
 /// Most models one run may examine.
 pub const BANK_CAPACITY: usize = 16384;
+/// Most candidates the exact strategy scores, over all arms: two arms of 8
+/// modules' orders, or 10 unknown axes on each of two arms. Larger spaces
+/// fall back to the paper's strategy.
+pub const EXACT_CAPACITY: usize = 2 * 40_320;
 
 /// The identifier every host driver runs.
-pub type HostIdentifier = Identifier<AnySpace, POPULATION_CAPACITY, BANK_CAPACITY>;
+pub type HostIdentifier = Identifier<AnySpace, POPULATION_CAPACITY, BANK_CAPACITY, EXACT_CAPACITY>;
 
 /// Draws of a true model allowed before giving up on a start in collision.
 const TRUTH_ATTEMPTS: u32 = 100_000;

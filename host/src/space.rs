@@ -1,5 +1,6 @@
 //! One model-space type for the drivers: order or axes, chosen by config.
 
+use bodyschema_core::capacity::MAX_ARMS;
 use bodyschema_core::kinematics::Model;
 use bodyschema_core::space::{AxesSpace, ModelSpace, OrderSpace};
 use rand_core::Rng;
@@ -40,5 +41,8 @@ impl ModelSpace for AnySpace {
     }
     fn wrong_elements(&self, model: &Model, reference: &Model) -> usize {
         self.inner().wrong_elements(model, reference)
+    }
+    fn arm_sizes(&self) -> heapless::Vec<u64, MAX_ARMS> {
+        self.inner().arm_sizes()
     }
 }

@@ -137,6 +137,38 @@ impl Robot {
                 .all(|(v, m)| v.is_finite() && *v >= m.joint.lower && *v <= m.joint.upper)
     }
 
+    /// The robot with every collision capsule's radius grown by `margin`
+    /// (shrunk for a negative one, never below zero).
+    pub fn with_capsule_margin(&self, margin: f32) -> Robot {
+        let mut robot = self.clone();
+        for module in &mut robot.modules {
+            for capsule in &mut module.link.capsules {
+                capsule.radius = (capsule.radius + margin).max(0.0);
+            }
+        }
+        robot
+    }
+
+    /// An upper bound on how far any link point of arm `arm` lies from its
+    /// mount, over all orders of its modules: the sum of the link
+    /// offsets plus the farthest capsule point of any link.
+    pub fn arm_reach(&self, arm: usize) -> f32 {
+        let Some(arm) = self.arms.get(arm) else {
+            return 0.0;
+        };
+        let modules = self.modules.get(arm.positions()).unwrap_or_default();
+        let offsets: f32 = modules
+            .iter()
+            .map(|m| m.link.to_next.translation.vector.norm())
+            .sum();
+        let farthest = modules
+            .iter()
+            .flat_map(|m| &m.link.capsules)
+            .map(|c| c.a.coords.norm().max(c.b.coords.norm()) + c.radius)
+            .fold(0.0f32, f32::max);
+        offsets + farthest
+    }
+
     /// Whether every joint is revolute (test lengths are then in radians).
     pub fn all_revolute(&self) -> bool {
         self.modules

@@ -1,4 +1,5 @@
 use super::{ModelSpace, SpaceError};
+use crate::capacity::MAX_ARMS;
 use crate::kinematics::{Axis, Model, Robot};
 use crate::random::{below, chance};
 use rand_core::Rng;
@@ -14,6 +15,8 @@ pub struct AxesSpace {
     known: u32,
     unknown: usize,
     size: u64,
+    /// Unknown axes on each arm.
+    unknown_per_arm: heapless::Vec<u32, MAX_ARMS>,
 }
 
 impl AxesSpace {
@@ -34,11 +37,17 @@ impl AxesSpace {
         let size = 3u64
             .checked_pow(unknown as u32)
             .ok_or(SpaceError::TooLarge)?;
+        let unknown_per_arm = robot
+            .arms()
+            .iter()
+            .map(|arm| arm.positions().filter(|&p| mask & (1 << p) == 0).count() as u32)
+            .collect();
         Ok(AxesSpace {
             nominal,
             known: mask,
             unknown,
             size,
+            unknown_per_arm,
         })
     }
 
@@ -118,5 +127,12 @@ impl ModelSpace for AxesSpace {
 
     fn wrong_elements(&self, model: &Model, reference: &Model) -> usize {
         model.count_differing(reference, |a, b| a.axis == b.axis)
+    }
+
+    fn arm_sizes(&self) -> heapless::Vec<u64, MAX_ARMS> {
+        self.unknown_per_arm
+            .iter()
+            .map(|&n| 3u64.saturating_pow(n))
+            .collect()
     }
 }

@@ -11,6 +11,7 @@ mod order;
 pub use axes::AxesSpace;
 pub use order::OrderSpace;
 
+use crate::capacity::MAX_ARMS;
 #[cfg(test)]
 use crate::kinematics::Axis;
 use crate::kinematics::Model;
@@ -62,6 +63,11 @@ pub trait ModelSpace {
 
     /// `h_abs`: how many elements of `model` differ from `reference`.
     fn wrong_elements(&self, model: &Model, reference: &Model) -> usize;
+
+    /// The space as a product over the robot's arms: the number of choices
+    /// of each arm, in arm order. The rank is their mixed radix, first arm
+    /// most significant, and the slots of an arm depend on its digit alone.
+    fn arm_sizes(&self) -> heapless::Vec<u64, MAX_ARMS>;
 }
 
 #[cfg(test)]

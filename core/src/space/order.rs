@@ -162,4 +162,11 @@ impl ModelSpace for OrderSpace {
     fn wrong_elements(&self, model: &Model, reference: &Model) -> usize {
         model.count_differing(reference, |a, b| a.module == b.module)
     }
+
+    fn arm_sizes(&self) -> heapless::Vec<u64, MAX_ARMS> {
+        self.arms
+            .iter()
+            .map(|&(_, len)| factorial(len).unwrap_or(u64::MAX))
+            .collect()
+    }
 }

@@ -1,5 +1,5 @@
 use super::{CliError, progress_bar, thread_pool};
-use crate::config::Problem;
+use crate::config::{Problem, StrategyName};
 use crate::simulate::{Summary, run_trials};
 use bodyschema_core::identify::StopRule;
 use std::path::PathBuf;
@@ -22,6 +22,9 @@ pub struct Args {
     /// α: proposals per test (1 = random motions).
     #[arg(long)]
     alpha: Option<usize>,
+    /// Identification strategy [default: the config's algorithm.strategy].
+    #[arg(long, value_enum)]
+    strategy: Option<StrategyName>,
     /// Which rule ends a trial: `truth` (the paper's: the fittest model
     /// equals the hidden truth) or `confident` (the rule a real robot uses;
     /// success is then judged against the truth afterwards).
@@ -48,6 +51,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
     }
     if let Some(alpha) = args.alpha {
         problem.algorithm.alpha = alpha;
+    }
+    if let Some(strategy) = args.strategy {
+        problem.algorithm.strategy = strategy;
     }
     let params = problem
         .params(match args.stop_rule {

@@ -1,0 +1,782 @@
+//! The exact strategy: every candidate of every arm scored over every test
+//! so far, and each test a motion of one arm chosen for its expected
+//! information.
+//!
+//! It needs a model space that is a product over arms ([`ModelSpace::arm_sizes`]:
+//! each arm's order, or each arm's axes). A motion of one arm, with the
+//! others held still, touches the world or that arm itself depending on the
+//! arm's own candidate alone, so the (7!)² Baxter orders are scored as two
+//! sets of 7! = 5,040. Contact across arms is the exception: a candidate
+//! whose posed links come within the reach (the box around the links) of
+//! the other arms' likely candidates is *uncertain* for that motion and is
+//! not scored by it.
+//!
+//! Scores are mismatches `m` (a byte per candidate). With a sensor that
+//! flips with probability ε, a candidate's posterior is proportional to
+//! ρ^m, ρ = ε/(1 − ε). A candidate more than [`Exact::margin`] mismatches
+//! behind the best of its arm is dropped for good (its weight is below
+//! 10⁻⁹ of the best's). An arm is identified when its best candidate's
+//! posterior reaches `1 − (1 − confidence)/arms`.
+//!
+//! A test is chosen among `proposals` random motions of the arms not yet
+//! identified: each is judged on up to `sample` of that arm's likeliest
+//! candidates, and the one with the largest expected information gain
+//! about them, discounted by the weight of uncertain candidates, is made.
+//! Paths are checked at points no more than `check_spacing` apart in every
+//! joint. A verdict counts only when it holds with every capsule grown and
+//! shrunk by the arm's contact margin: half its reach times the larger of
+//! the encoders' combined accuracy and half the check spacing (1.7 cm on
+//! Baxter). Between the two, a candidate is uncertain: a test the truth
+//! would only graze never counts against it.
+//!
+//! Memory: one byte per candidate of every arm (`E` in all: 10,080 for
+//! the Baxter order problem, 2,916 for its axes) plus the fixed fields;
+//! [`Exact::observe`] and [`Exact::select`] keep [`MAX_SAMPLE`] arm slices
+//! (about 10 KB) on the stack.
+//!
+//! Not here: the schedule of iterations and the stop rules
+//! ([`crate::identify`]).
+
+use crate::capacity::{MAX_ARMS, MAX_MODULES};
+use crate::collision::ScreenedWorld;
+use crate::kinematics::{Arm, JointMotions, JointVector, Model, Robot, Slot};
+use crate::predict::{ArmStack, Reach};
+use crate::random::{below, uniform};
+use crate::space::ModelSpace;
+use crate::world::World;
+use rand_core::Rng;
+
+/// Most candidates a proposal is judged on, and the chunk in which an
+/// observation is scored.
+pub const MAX_SAMPLE: usize = 256;
+/// Most points checked along one motion.
+pub const MAX_CHECKS: usize = 256;
+/// Most motions proposed for one test.
+pub const MAX_PROPOSALS: usize = 1024;
+/// Relative weight from which a candidate of a still arm is one whose
+/// reach the moving arm must keep clear of.
+const STILL_WEIGHT: f32 = 1e-3;
+/// Relative weight below which a candidate is dropped.
+const DROPPED_WEIGHT: f32 = 1e-9;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExactParams {
+    /// Motions proposed per test.
+    pub proposals: usize,
+    /// Candidates of the moving arm each proposal is judged on.
+    pub sample: usize,
+    /// ε: the probability that a contact flag, or a prediction of the true
+    /// model, is wrong.
+    pub flip_probability: f32,
+    /// The confident rule fires when the identified model's posterior
+    /// reaches this.
+    pub confidence: f32,
+    /// Largest change of any joint between two checked points of a path.
+    pub check_spacing: f32,
+}
+
+impl ExactParams {
+    /// Defaults measured on Baxter and other robots (see docs/experiments.md).
+    pub const DEFAULT: ExactParams = ExactParams {
+        proposals: 16,
+        sample: 128,
+        flip_probability: 0.02,
+        confidence: 0.999,
+        check_spacing: 0.05,
+    };
+
+    /// The name of the first parameter out of range.
+    pub fn check(&self) -> Result<(), &'static str> {
+        let checks: [(bool, &'static str); 5] = [
+            (self.proposals >= 1, "proposals must be at least 1"),
+            (
+                (1..=MAX_SAMPLE).contains(&self.sample),
+                "sample must be between 1 and 256",
+            ),
+            (
+                self.flip_probability > 0.0 && self.flip_probability < 0.5,
+                "flip_probability must be in (0, 0.5)",
+            ),
+            (
+                self.confidence > 0.0 && self.confidence < 1.0,
+                "confidence must be in (0, 1)",
+            ),
+            (
+                self.check_spacing.is_finite() && self.check_spacing > 0.0,
+                "check_spacing must be positive",
+            ),
+        ];
+        match checks.iter().find(|(ok, _)| !ok) {
+            Some((_, message)) => Err(message),
+            None => Ok(()),
+        }
+    }
+}
+
+/// One arm's candidates: `scores[offset..offset + size]`.
+#[derive(Clone, Copy, Debug)]
+struct Factor {
+    offset: usize,
+    size: usize,
+    /// What one step of this arm's digit adds to the model's rank.
+    weight: u64,
+    /// The fewest mismatches of a live candidate, and the first with it.
+    best: u8,
+    best_index: usize,
+    dropped: usize,
+}
+
+/// Marks a dropped candidate.
+const DROPPED: u8 = u8::MAX;
+
+/// The chosen test: where to move, which arm moves, and the reach of the
+/// still arms' likely candidates.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ExactTest {
+    pub target: JointVector,
+    pub arm: u8,
+    /// Expected information about the moving arm, in nats.
+    pub gain: f32,
+    still: Option<Reach>,
+}
+
+/// What a candidate predicts for a motion.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Verdict {
+    Free,
+    Touches,
+    /// Free of the world and itself, but within reach of another arm.
+    Uncertain,
+}
+
+type Slice = heapless::Vec<Slot, MAX_MODULES>;
+
+/// Per-arm scores of every candidate, for up to `E` candidates in all.
+#[derive(Clone, Debug)]
+pub struct Exact<const E: usize> {
+    scores: heapless::Vec<u8, E>,
+    factors: heapless::Vec<Factor, MAX_ARMS>,
+    params: ExactParams,
+    /// ρ^d for d = 0..=margin.
+    weights: [f32; 32],
+    margin: u8,
+    /// Per arm: how far a link may be from where a prediction puts it.
+    contact_margin: [f32; MAX_ARMS],
+}
+
+fn entropy(p: f32) -> f32 {
+    let h = |x: f32| if x > 0.0 { -x * libm::logf(x) } else { 0.0 };
+    h(p) + h(1.0 - p)
+}
+
+impl<const E: usize> Exact<E> {
+    /// Scores for `space`, or `None` when it is not a product over the
+    /// robot's arms or has more than `E` candidates over all arms.
+    pub fn new<S: ModelSpace>(space: &S, robot: &Robot, params: ExactParams) -> Option<Self> {
+        let sizes = space.arm_sizes();
+        if sizes.len() != robot.arms().len() || params.check().is_err() {
+            return None;
+        }
+        let total = sizes
+            .iter()
+            .try_fold(0u64, |sum, &size| sum.checked_add(size))?;
+        if total > E as u64
+            || sizes.iter().try_fold(1u64, |p, &s| p.checked_mul(s)) != Some(space.size())
+        {
+            return None;
+        }
+        let mut factors = heapless::Vec::new();
+        let mut offset = 0;
+        for (a, &size) in sizes.iter().enumerate() {
+            let weight = sizes.iter().skip(a + 1).product::<u64>();
+            let factor = Factor {
+                offset,
+                size: size as usize,
+                weight,
+                best: 0,
+                best_index: 0,
+                dropped: 0,
+            };
+            factors.push(factor).ok()?;
+            offset += size as usize;
+        }
+        let mut scores = heapless::Vec::new();
+        scores.resize(offset, 0).ok()?;
+        let rho = params.flip_probability / (1.0 - params.flip_probability);
+        let mut weights = [0.0f32; 32];
+        let mut margin = 0u8;
+        let mut w = 1.0f32;
+        for (d, slot) in weights.iter_mut().enumerate() {
+            *slot = w;
+            margin = d as u8;
+            if w <= DROPPED_WEIGHT {
+                break;
+            }
+            w *= rho;
+        }
+        let mut contact_margin = [0.0f32; MAX_ARMS];
+        for (a, (arm, slot)) in robot.arms().iter().zip(&mut contact_margin).enumerate() {
+            let modules = robot.modules().get(arm.positions()).unwrap_or_default();
+            let encoders = libm::sqrtf(
+                modules
+                    .iter()
+                    .map(|m| m.joint.accuracy * m.joint.accuracy)
+                    .sum(),
+            );
+            *slot = 0.5 * robot.arm_reach(a) * encoders.max(params.check_spacing * 0.5);
+        }
+        Some(Exact {
+            scores,
+            factors,
+            params,
+            weights,
+            margin: margin.max(1),
+            contact_margin,
+        })
+    }
+
+    /// Candidates more than this many mismatches behind their arm's best
+    /// are dropped.
+    pub fn margin(&self) -> u8 {
+        self.margin
+    }
+
+    /// Candidates scored, over all arms.
+    pub fn candidates(&self) -> usize {
+        self.scores.len()
+    }
+
+    /// Candidates still scored, over all arms.
+    pub fn live(&self) -> usize {
+        self.factors.iter().map(|f| f.size - f.dropped).sum()
+    }
+
+    fn weight(&self, level: u8) -> f32 {
+        self.weights.get(usize::from(level)).copied().unwrap_or(0.0)
+    }
+
+    /// Levels (mismatches behind the best) of the live candidates of arm
+    /// `arm`, by candidate index.
+    fn levels(&self, factor: &Factor) -> impl Iterator<Item = (usize, u8)> + '_ {
+        let scores = self
+            .scores
+            .get(factor.offset..factor.offset + factor.size)
+            .unwrap_or_default();
+        let best = factor.best;
+        scores
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| **s != DROPPED)
+            .map(move |(i, &s)| (i, s.saturating_sub(best)))
+    }
+
+    /// The posterior of arm `arm`'s best candidate.
+    pub fn arm_posterior(&self, arm: usize) -> f32 {
+        let Some(factor) = self.factors.get(arm) else {
+            return 0.0;
+        };
+        let live: f32 = self.levels(factor).map(|(_, d)| self.weight(d)).sum();
+        let dropped = factor.dropped as f32 * self.weight(self.margin);
+        1.0 / (live + dropped).max(1.0)
+    }
+
+    fn arm_identified(&self, arm: usize) -> bool {
+        let arms = self.factors.len().max(1) as f32;
+        self.arm_posterior(arm) >= 1.0 - (1.0 - self.params.confidence) / arms
+    }
+
+    /// Whether every arm is identified: the confident rule.
+    pub fn confident(&self) -> bool {
+        (0..self.factors.len()).all(|a| self.arm_identified(a))
+    }
+
+    /// Mismatches of candidate `index` of arm `arm` (`None` once dropped),
+    /// and of that arm's best.
+    pub fn mismatches(&self, arm: usize, index: usize) -> Option<(u8, u8)> {
+        let factor = self.factors.get(arm)?;
+        let score = *self.scores.get(factor.offset + index)?;
+        (score != DROPPED).then_some((score, factor.best))
+    }
+
+    /// Mismatches of the identified model, over all arms.
+    pub fn best_mismatches(&self) -> u32 {
+        self.factors.iter().map(|f| u32::from(f.best)).sum()
+    }
+
+    /// The posterior of the identified model (the product over arms).
+    pub fn posterior(&self) -> f32 {
+        (0..self.factors.len())
+            .map(|a| self.arm_posterior(a))
+            .product()
+    }
+
+    /// The model made of each arm's best candidate (ties: the lowest rank).
+    pub fn best<S: ModelSpace>(&self, space: &S) -> Option<Model> {
+        let rank = self
+            .factors
+            .iter()
+            .map(|f| f.best_index as u64 * f.weight)
+            .sum();
+        space.unrank(rank)
+    }
+
+    /// The slots of arm `arm` in its candidate `index`.
+    fn slice<S: ModelSpace>(
+        space: &S,
+        robot: &Robot,
+        factor: &Factor,
+        arm: usize,
+        index: usize,
+    ) -> Slice {
+        let model = space.unrank(index as u64 * factor.weight);
+        let range = robot.arms().get(arm).map_or(0..0, Arm::positions);
+        model
+            .as_ref()
+            .and_then(|m| m.slots().get(range))
+            .map(|s| s.iter().copied().collect())
+            .unwrap_or_default()
+    }
+
+    /// Up to `limit` of arm `arm`'s likeliest candidates, in index order:
+    /// every candidate of the levels that fit whole, and a uniform draw
+    /// from the first level that does not.
+    fn likeliest(
+        &self,
+        arm: usize,
+        limit: usize,
+        rng: &mut dyn Rng,
+        out: &mut heapless::Vec<(usize, u8), MAX_SAMPLE>,
+    ) {
+        out.clear();
+        let Some(factor) = self.factors.get(arm) else {
+            return;
+        };
+        let limit = limit.min(MAX_SAMPLE);
+        let mut per_level = [0usize; 33];
+        for (_, d) in self.levels(factor) {
+            if let Some(n) = per_level.get_mut(usize::from(d)) {
+                *n += 1;
+            }
+        }
+        let (mut whole, mut taken) = (0usize, 0usize);
+        while let Some(&n) = per_level.get(whole) {
+            if taken + n > limit {
+                break;
+            }
+            taken += n;
+            whole += 1;
+        }
+        let (mut wanted, mut left) = (limit - taken, per_level.get(whole).copied().unwrap_or(0));
+        for (index, d) in self.levels(factor) {
+            let d_usize = usize::from(d);
+            let take = if d_usize < whole {
+                true
+            } else if d_usize == whole && wanted > 0 {
+                // Selection sampling: `wanted` of the `left` remaining.
+                let pick = below(rng, left) < wanted;
+                left = left.saturating_sub(1);
+                if pick {
+                    wanted -= 1;
+                }
+                pick
+            } else {
+                false
+            };
+            if take && out.push((index, d)).is_err() {
+                break;
+            }
+        }
+    }
+
+    /// The reach of the likely candidates of every arm but `moving`, held
+    /// at `q`: those of the likeliest whose weight is at least
+    /// [`STILL_WEIGHT`] of their arm's best.
+    fn still_reach<S: ModelSpace>(
+        &self,
+        space: &S,
+        robot: &Robot,
+        world: &ScreenedWorld<'_>,
+        moving: usize,
+        q: &JointVector,
+        rng: &mut dyn Rng,
+    ) -> Option<Reach> {
+        let motions = JointMotions::new(robot, q);
+        let mut stack = ArmStack::new();
+        let mut sample = heapless::Vec::new();
+        let mut reach: Option<Reach> = None;
+        for (a, (arm, factor)) in robot.arms().iter().zip(&self.factors).enumerate() {
+            if a == moving {
+                continue;
+            }
+            self.likeliest(a, self.params.sample, rng, &mut sample);
+            stack.reset(arm.mount);
+            let mut previous = Slice::new();
+            for &(index, level) in &sample {
+                if self.weight(level) < STILL_WEIGHT {
+                    continue;
+                }
+                let slots = Self::slice(space, robot, factor, a, index);
+                let shared = shared_prefix(&previous, &slots);
+                if !stack.advance(robot, world, a as u8, &slots, shared, &motions) {
+                    let this = Reach::of(&stack.capsules);
+                    reach = Some(reach.map_or(this, |r| r.union(&this)));
+                }
+                previous = slots;
+            }
+        }
+        reach
+    }
+
+    /// Chooses the next test from `q0`; `step` is the joint-space length
+    /// of a motion.
+    pub fn select<S: ModelSpace>(
+        &self,
+        space: &S,
+        robot: &Robot,
+        world: &World,
+        q0: &JointVector,
+        step: f32,
+        rng: &mut dyn Rng,
+    ) -> ExactTest {
+        let screened = ScreenedWorld::new(world);
+        let mut open: heapless::Vec<usize, MAX_ARMS> = (0..self.factors.len())
+            .filter(|&a| !self.arm_identified(a))
+            .collect();
+        if open.is_empty() {
+            open = (0..self.factors.len()).collect();
+        }
+        let epsilon = self.params.flip_probability;
+        let noise = entropy(epsilon);
+        let mut best = ExactTest {
+            target: *q0,
+            arm: open.first().copied().unwrap_or(0) as u8,
+            gain: -1.0,
+            still: None,
+        };
+        let mut sample = heapless::Vec::new();
+        let mut slices: heapless::Vec<Slice, MAX_SAMPLE> = heapless::Vec::new();
+        let mut verdicts = [Verdict::Free; MAX_SAMPLE];
+        for (turn, &arm) in open.iter().enumerate() {
+            let Some(factor) = self.factors.get(arm) else {
+                continue;
+            };
+            self.likeliest(arm, self.params.sample, rng, &mut sample);
+            slices.clear();
+            for &(index, _) in &sample {
+                let _ = slices.push(Self::slice(space, robot, factor, arm, index));
+            }
+            let still = self.still_reach(space, robot, &screened, arm, q0, rng);
+            let bounds = self.bounds(robot, arm);
+            // This arm's share of the proposals, more of them when few
+            // candidates are left to judge them on: `proposals · sample`
+            // candidate paths in all.
+            let budget = self.params.proposals * self.params.sample;
+            let proposals =
+                (budget / slices.len().max(1)).clamp(self.params.proposals, MAX_PROPOSALS);
+            let share = proposals / open.len() + usize::from(turn < proposals % open.len());
+            for _ in 0..share.max(1) {
+                let target = propose(robot, arm, q0, step, rng);
+                let verdicts = verdicts.get_mut(..slices.len()).unwrap_or_default();
+                predict_path(
+                    &bounds,
+                    &screened,
+                    arm,
+                    &slices,
+                    q0,
+                    &target,
+                    self.params.check_spacing,
+                    still.as_ref(),
+                    verdicts,
+                );
+                let (mut touch, mut decided, mut uncertain) = (0.0f32, 0.0f32, 0.0f32);
+                for (&(_, level), verdict) in sample.iter().zip(verdicts.iter()) {
+                    let w = self.weight(level);
+                    match verdict {
+                        Verdict::Touches => {
+                            touch += w;
+                            decided += w;
+                        }
+                        Verdict::Free => decided += w,
+                        Verdict::Uncertain => uncertain += w,
+                    }
+                }
+                let total = decided + uncertain;
+                let gain = if decided > 0.0 {
+                    let p = touch / decided;
+                    let observed = p * (1.0 - epsilon) + (1.0 - p) * epsilon;
+                    (entropy(observed) - noise).max(0.0) * decided / total
+                } else {
+                    0.0
+                };
+                if gain > best.gain {
+                    best = ExactTest {
+                        target,
+                        arm: arm as u8,
+                        gain,
+                        still,
+                    };
+                }
+            }
+        }
+        best.gain = best.gain.max(0.0);
+        best
+    }
+
+    /// Scores the moving arm's live candidates on the test `test` made from
+    /// `q0`, whose contact flag was `collided`.
+    pub fn observe<S: ModelSpace>(
+        &mut self,
+        space: &S,
+        robot: &Robot,
+        world: &World,
+        q0: &JointVector,
+        test: &ExactTest,
+        collided: bool,
+    ) {
+        let arm = usize::from(test.arm);
+        let Some(factor) = self.factors.get(arm).copied() else {
+            return;
+        };
+        let screened = ScreenedWorld::new(world);
+        let bounds = self.bounds(robot, arm);
+        let mut chunk: heapless::Vec<usize, MAX_SAMPLE> = heapless::Vec::new();
+        let mut slices: heapless::Vec<Slice, MAX_SAMPLE> = heapless::Vec::new();
+        let mut verdicts = [Verdict::Free; MAX_SAMPLE];
+        let mut next = 0;
+        while next < factor.size {
+            chunk.clear();
+            slices.clear();
+            while next < factor.size && !chunk.is_full() {
+                let live = self
+                    .scores
+                    .get(factor.offset + next)
+                    .is_some_and(|&s| s != DROPPED);
+                if live {
+                    let _ = chunk.push(next);
+                    let _ = slices.push(Self::slice(space, robot, &factor, arm, next));
+                }
+                next += 1;
+            }
+            let verdicts = verdicts.get_mut(..slices.len()).unwrap_or_default();
+            predict_path(
+                &bounds,
+                &screened,
+                arm,
+                &slices,
+                q0,
+                &test.target,
+                self.params.check_spacing,
+                test.still.as_ref(),
+                verdicts,
+            );
+            for (&index, verdict) in chunk.iter().zip(verdicts.iter()) {
+                let wrong = match verdict {
+                    Verdict::Touches => !collided,
+                    Verdict::Free => collided,
+                    Verdict::Uncertain => false,
+                };
+                if let Some(score) = self.scores.get_mut(factor.offset + index)
+                    && wrong
+                {
+                    *score = score.saturating_add(1).min(DROPPED - 1);
+                }
+            }
+        }
+        self.rescore(arm);
+    }
+
+    fn bounds(&self, robot: &Robot, arm: usize) -> Bounds {
+        Bounds::new(robot, self.contact_margin.get(arm).copied().unwrap_or(0.0))
+    }
+
+    /// Finds arm `arm`'s best again and drops the candidates too far behind.
+    fn rescore(&mut self, arm: usize) {
+        let margin = self.margin;
+        let Some(factor) = self.factors.get_mut(arm) else {
+            return;
+        };
+        let Some(scores) = self
+            .scores
+            .get_mut(factor.offset..factor.offset + factor.size)
+        else {
+            return;
+        };
+        let (mut best, mut best_index) = (DROPPED, 0);
+        for (i, &s) in scores.iter().enumerate() {
+            if s < best {
+                (best, best_index) = (s, i);
+            }
+        }
+        let mut dropped = 0;
+        for s in scores.iter_mut() {
+            if *s != DROPPED && s.saturating_sub(best) > margin {
+                *s = DROPPED;
+            }
+            dropped += usize::from(*s == DROPPED);
+        }
+        factor.best = best;
+        factor.best_index = best_index;
+        factor.dropped = dropped;
+    }
+}
+
+fn shared_prefix(a: &[Slot], b: &[Slot]) -> usize {
+    a.iter().zip(b).take_while(|(x, y)| x == y).count()
+}
+
+/// A motion of arm `arm`'s joints alone, along the line from `q0` towards a
+/// uniform point within their limits: at least `step` long (or all the way),
+/// and anywhere up to the whole way, so that long sweeps reach what short
+/// steps do not.
+fn propose(
+    robot: &Robot,
+    arm: usize,
+    q0: &JointVector,
+    step: f32,
+    rng: &mut dyn Rng,
+) -> JointVector {
+    let range = robot.arms().get(arm).map_or(0..0, Arm::positions);
+    let mut goal = *q0;
+    for (index, (value, module)) in goal
+        .as_mut_slice()
+        .iter_mut()
+        .zip(robot.modules())
+        .enumerate()
+    {
+        if range.contains(&index) {
+            *value = uniform(rng, module.joint.lower, module.joint.upper);
+        }
+    }
+    let distance = q0.distance(&goal);
+    let shortest = if distance > step {
+        step / distance
+    } else {
+        1.0
+    };
+    let t = uniform(rng, shortest, 1.0);
+    robot.clamp(&q0.lerp(&goal, t))
+}
+
+/// The robot as a prediction of arm `arm` sees it: capsules grown, and
+/// shrunk, by the arm's contact margin.
+struct Bounds {
+    grown: Robot,
+    shrunk: Robot,
+}
+
+impl Bounds {
+    fn new(robot: &Robot, margin: f32) -> Self {
+        Bounds {
+            grown: robot.with_capsule_margin(margin),
+            shrunk: robot.with_capsule_margin(-margin),
+        }
+    }
+}
+
+/// The verdict of each slice of arm `arm` along the straight path from
+/// `q0` to `target`, checked at points at most `spacing` apart in every
+/// joint (the end point first): `Touches` when the shrunk capsules touch,
+/// `Free` when the grown ones neither touch nor come within `still` (the
+/// reach of the other arms), `Uncertain` otherwise.
+#[allow(clippy::too_many_arguments)]
+fn predict_path(
+    bounds: &Bounds,
+    world: &ScreenedWorld<'_>,
+    arm: usize,
+    slices: &[Slice],
+    q0: &JointVector,
+    target: &JointVector,
+    spacing: f32,
+    still: Option<&Reach>,
+    out: &mut [Verdict],
+) {
+    let largest = q0
+        .as_slice()
+        .iter()
+        .zip(target.as_slice())
+        .map(|(a, b)| libm::fabsf(a - b))
+        .fold(0.0f32, f32::max);
+    let points = (libm::ceilf(largest / spacing) as usize).clamp(1, MAX_CHECKS);
+    let path = Path {
+        world,
+        arm,
+        slices,
+        q0,
+        target,
+        points,
+    };
+    let mut grown = [Contact::Clear; MAX_SAMPLE];
+    let grown = grown.get_mut(..slices.len()).unwrap_or_default();
+    path.sweep(&bounds.grown, still, grown);
+    let mut shrunk = [Contact::Skip; MAX_SAMPLE];
+    let shrunk = shrunk.get_mut(..slices.len()).unwrap_or_default();
+    for (s, g) in shrunk.iter_mut().zip(grown.iter()) {
+        if *g == Contact::Touches {
+            *s = Contact::Clear;
+        }
+    }
+    path.sweep(&bounds.shrunk, None, shrunk);
+    for ((verdict, g), s) in out.iter_mut().zip(grown.iter()).zip(shrunk.iter()) {
+        *verdict = match (g, s) {
+            (_, Contact::Touches) => Verdict::Touches,
+            (Contact::Clear, _) => Verdict::Free,
+            _ => Verdict::Uncertain,
+        };
+    }
+}
+
+/// What one sweep along a path found for a slice.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Contact {
+    /// Not swept.
+    Skip,
+    Clear,
+    Touches,
+    /// Free, but within reach of another arm.
+    Near,
+}
+
+struct Path<'a, 'w> {
+    world: &'a ScreenedWorld<'w>,
+    arm: usize,
+    slices: &'a [Slice],
+    q0: &'a JointVector,
+    target: &'a JointVector,
+    points: usize,
+}
+
+impl Path<'_, '_> {
+    /// Sweeps the slices not marked `Skip` with `robot`'s capsules: a slice
+    /// that touches at a point is not posed at the later ones.
+    fn sweep(&self, robot: &Robot, still: Option<&Reach>, found: &mut [Contact]) {
+        let Some(mount) = robot.arms().get(self.arm).map(|a| a.mount) else {
+            return;
+        };
+        let mut stack = ArmStack::new();
+        for k in (1..=self.points).rev() {
+            let q = self.q0.lerp(self.target, k as f32 / self.points as f32);
+            let motions = JointMotions::new(robot, &q);
+            stack.reset(mount);
+            let mut previous: &[Slot] = &[];
+            for (slots, contact) in self.slices.iter().zip(found.iter_mut()) {
+                if matches!(contact, Contact::Skip | Contact::Touches) {
+                    continue;
+                }
+                let shared = shared_prefix(previous, slots);
+                let touches =
+                    stack.advance(robot, self.world, self.arm as u8, slots, shared, &motions);
+                previous = slots;
+                if touches {
+                    *contact = Contact::Touches;
+                } else if let Some(reach) = still
+                    && !Reach::of(&stack.capsules).apart(reach)
+                {
+                    *contact = Contact::Near;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests;

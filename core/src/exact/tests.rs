@@ -1,0 +1,205 @@
+#![allow(
+    clippy::unwrap_used,
+    clippy::indexing_slicing,
+    clippy::panic,
+    clippy::expect_used
+)]
+
+use super::*;
+use crate::evolve::EvolutionParams;
+use crate::identify::{Action, Identifier, Params, StopReason, StopRule, Strategy};
+use crate::plant::Plant;
+use crate::select::{SelectParams, SensorPdf};
+use crate::space::{AxesSpace, OrderSpace};
+use crate::testing;
+use rand_core::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+
+fn params(strategy: Strategy) -> Params {
+    Params {
+        population: 6,
+        evolution: EvolutionParams {
+            children_per_parent: 2,
+            tournament: 6,
+            seed_probability: 0.1,
+            max_redraws: 20,
+        },
+        selection: SelectParams {
+            proposals: 8,
+            samples: 4,
+            judges: 2,
+            step_size: 0.5,
+            sensor: SensorPdf::Uniform,
+            path_checks: 2,
+        },
+        tests_per_iteration: 10,
+        max_iterations: 30,
+        confirm_tests: 20,
+        stop_rule: StopRule::Confident,
+        strategy,
+        exact: ExactParams::DEFAULT,
+    }
+}
+
+type Small<const E: usize> = Identifier<OrderSpace, 12, 512, E>;
+
+/// Runs arm4 with `truth` to the end; the outcome.
+fn run_arm4(truth: Model, seed: u64) -> crate::identify::Outcome {
+    let robot = testing::arm4();
+    let world = testing::arm4_world();
+    let start = JointVector::zeros(4).unwrap();
+    let space = OrderSpace::new(&robot).unwrap();
+    let mut plant = Plant::new(
+        robot.clone(),
+        world.clone(),
+        truth,
+        start,
+        0.01,
+        SensorPdf::Uniform,
+        seed,
+    )
+    .unwrap();
+    let mut identifier = Small::<64>::new(
+        robot,
+        world,
+        space,
+        params(Strategy::Exact),
+        start,
+        seed,
+        None,
+    )
+    .unwrap();
+    loop {
+        match identifier.next_action() {
+            Action::MoveTo(target) => {
+                let moved = plant.execute(&target);
+                identifier.observe(moved.collided, &moved.reading).unwrap();
+            }
+            Action::Finished(outcome) => return outcome,
+        }
+    }
+}
+
+#[test]
+fn identifies_every_order_of_arm4_without_the_truth() {
+    let space = OrderSpace::new(&testing::arm4()).unwrap();
+    let mut tests = std::vec::Vec::new();
+    for rank in 0..space.size() {
+        let truth = space.unrank(rank).unwrap();
+        let outcome = run_arm4(truth, rank);
+        assert_eq!(outcome.strategy, Strategy::Exact);
+        assert_eq!(outcome.reason, StopReason::Confident, "truth {truth}");
+        assert_eq!(outcome.fittest, truth, "truth {truth}");
+        assert_eq!(outcome.confident, Some((outcome.iterations, truth)));
+        assert_eq!(outcome.confident_tests, Some(outcome.tests));
+        assert_eq!(outcome.models_examined, 24);
+        tests.push(outcome.tests);
+    }
+    tests.sort_unstable();
+    std::println!("arm4 tests to confidence, sorted: {tests:?}");
+    // 24 orders are log2 24 = 4.6 bits; a test gives at most one.
+    assert!(tests[23] <= 12, "slowest {}", tests[23]);
+}
+
+#[test]
+fn falls_back_to_the_paper_strategy_when_the_space_does_not_fit() {
+    let robot = testing::arm4();
+    let world = testing::arm4_world();
+    let start = JointVector::zeros(4).unwrap();
+    let space = || OrderSpace::new(&robot).unwrap();
+    let exact = params(Strategy::Exact);
+    let fits =
+        Small::<24>::new(robot.clone(), world.clone(), space(), exact, start, 1, None).unwrap();
+    assert_eq!(fits.outcome().strategy, Strategy::Exact);
+    assert!(fits.population().is_empty());
+    let small =
+        Small::<23>::new(robot.clone(), world.clone(), space(), exact, start, 1, None).unwrap();
+    assert_eq!(small.outcome().strategy, Strategy::Paper);
+    assert_eq!(small.population().len(), 6);
+    let paper = params(Strategy::Paper);
+    let chosen = Small::<64>::new(robot.clone(), world, space(), paper, start, 1, None).unwrap();
+    assert_eq!(chosen.outcome().strategy, Strategy::Paper);
+}
+
+#[test]
+fn arm_factors_of_two_arm_spaces() {
+    let robot = testing::robot(2, 3);
+    let order = OrderSpace::new(&robot).unwrap();
+    assert_eq!(order.arm_sizes().as_slice(), &[6, 6]);
+    let axes = AxesSpace::new(&robot, &[0]).unwrap();
+    assert_eq!(axes.arm_sizes().as_slice(), &[9, 27]);
+    for space in [&order as &dyn ModelSpace, &axes] {
+        let sizes = space.arm_sizes();
+        for first in 0..sizes[0] {
+            for second in 0..sizes[1] {
+                let model = space.unrank(first * sizes[1] + second).unwrap();
+                let alone = space.unrank(first * sizes[1]).unwrap();
+                let other = space.unrank(second).unwrap();
+                assert_eq!(model.slots()[..3], alone.slots()[..3]);
+                assert_eq!(model.slots()[3..], other.slots()[3..]);
+            }
+        }
+    }
+    let exact = Exact::<12>::new(&order, &robot, ExactParams::DEFAULT).unwrap();
+    assert_eq!(exact.candidates(), 12);
+    assert!(Exact::<11>::new(&order, &robot, ExactParams::DEFAULT).is_none());
+}
+
+#[test]
+fn posterior_follows_the_mismatches_and_far_candidates_are_dropped() {
+    let robot = testing::arm4();
+    let space = OrderSpace::new(&robot).unwrap();
+    let mut exact = Exact::<24>::new(&space, &robot, ExactParams::DEFAULT).unwrap();
+    // ρ = 0.02/0.98: ρ^5 = 3.5e-9, ρ^6 = 7.2e-11 <= 1e-9.
+    assert_eq!(exact.margin(), 6);
+    assert!((exact.arm_posterior(0) - 1.0 / 24.0).abs() < 1e-6);
+    assert!(!exact.confident());
+    // Candidate 5 right everywhere, candidate 9 one mismatch behind, the
+    // others seven behind.
+    for (i, score) in exact.scores.iter_mut().enumerate() {
+        *score = match i {
+            5 => 0,
+            9 => 1,
+            _ => 7,
+        };
+    }
+    exact.rescore(0);
+    assert_eq!(exact.live(), 2);
+    assert_eq!(exact.mismatches(0, 5), Some((0, 0)));
+    assert_eq!(exact.mismatches(0, 9), Some((1, 0)));
+    assert_eq!(exact.mismatches(0, 0), None, "dropped");
+    let rho = 0.02f32 / 0.98;
+    let expected = 1.0 / (1.0 + rho + 22.0 * rho.powi(6));
+    assert!((exact.arm_posterior(0) - expected).abs() < 1e-6);
+    assert!(!exact.confident(), "{} < 0.999", exact.arm_posterior(0));
+    assert_eq!(exact.best(&space), space.unrank(5));
+    exact.scores[9] = 3;
+    exact.rescore(0);
+    assert!(exact.confident());
+}
+
+#[test]
+fn the_same_seed_gives_the_same_tests() {
+    let robot = testing::arm4();
+    let space = OrderSpace::new(&robot).unwrap();
+    let truth = space.unrank(17).unwrap();
+    assert_eq!(run_arm4(truth, 3), run_arm4(truth, 3));
+}
+
+#[test]
+fn a_motion_moves_only_one_arm_within_its_limits() {
+    let robot = testing::robot(2, 3);
+    let q0 = JointVector::zeros(6).unwrap();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
+    for arm in 0..2 {
+        for _ in 0..200 {
+            let target = propose(&robot, arm, &q0, 0.5, &mut rng);
+            assert!(robot.within_limits(&target));
+            for (i, (&t, &z)) in target.as_slice().iter().zip(q0.as_slice()).enumerate() {
+                if !robot.arms()[arm].positions().contains(&i) {
+                    assert_eq!(t, z, "joint {i} of the other arm moved");
+                }
+            }
+        }
+    }
+}
