@@ -152,6 +152,10 @@ pub enum Action {
 pub enum StopReason {
     FoundTruth,
     Confident,
+    /// Exact strategy, confident rule: for `exact.patience` tests no motion
+    /// could tell the candidates that still matter apart; the fittest is
+    /// one of several models no contact distinguishes.
+    Indistinguishable,
     MaxIterations,
 }
 
@@ -358,8 +362,9 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
                         self.params.selection.step_size,
                         &mut self.rng,
                     );
+                    let target = test.target;
                     self.state = State::Moving(Pending::Exact(test));
-                    return Action::MoveTo(test.target);
+                    return Action::MoveTo(target);
                 }
                 let selection = select_test(
                     &self.robot,
@@ -428,9 +433,13 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
             self.confident = Some((self.iteration, best));
             self.confident_tests = Some(self.tests);
         }
-        let confident_stop =
-            self.params.stop_rule == StopRule::Confident && self.confident.is_some();
-        if !confident_stop && self.test_in_iteration < self.params.tests_per_iteration {
+        let by_confidence = self.params.stop_rule == StopRule::Confident;
+        let confident_stop = by_confidence && self.confident.is_some();
+        let stuck_stop = by_confidence && !confident_stop && exact.stuck();
+        if !confident_stop
+            && !stuck_stop
+            && self.test_in_iteration < self.params.tests_per_iteration
+        {
             return None;
         }
         let end = IterationEnd {
@@ -444,6 +453,7 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
         }
         let stop = match self.params.stop_rule {
             _ if confident_stop => Some(StopReason::Confident),
+            _ if stuck_stop => Some(StopReason::Indistinguishable),
             StopRule::Truth if self.truth_found_at.is_some() => Some(StopReason::FoundTruth),
             _ if self.iteration >= self.params.max_iterations => Some(StopReason::MaxIterations),
             _ => None,

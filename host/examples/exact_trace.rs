@@ -64,7 +64,7 @@ fn main() {
                     }
                     line += &format!("| arm{a} post {:.4} truth {:?} ", e.arm_posterior(a), now);
                 }
-                line += &format!("live {}", e.live());
+                line += &format!("live {} stuck {}", e.live(), e.stuck());
                 println!("{line}");
             }
         }
@@ -81,9 +81,12 @@ fn main() {
         for (d, i) in rivals.iter().take(12) {
             let model = problem.space.unrank(*i as u64 * weight).unwrap();
             let arm = problem.setup.robot.arms()[a].positions();
-            let names: Vec<&str> = model.slots()[arm]
+            let names: Vec<String> = model.slots()[arm]
                 .iter()
-                .map(|s| problem.setup.module_names[usize::from(s.module)].as_str())
+                .map(|s| {
+                    let name = &problem.setup.module_names[usize::from(s.module)];
+                    format!("{name}:{:?}", s.axis)
+                })
                 .collect();
             println!("arm{a} level {d}: {names:?}");
         }

@@ -187,12 +187,13 @@ const ALGORITHM_KEYS: [&str; 10] = [
 ];
 
 /// The keys of `[exact]` the core range-checks.
-const EXACT_KEYS: [&str; 5] = [
+const EXACT_KEYS: [&str; 6] = [
     "exact.proposals",
     "exact.sample",
     "exact.flip_probability",
     "exact.confidence",
     "exact.check_spacing",
+    "exact.patience",
 ];
 
 /// The method's parameters (Table I and Algorithm 1).
@@ -270,6 +271,9 @@ pub struct ExactSection {
     pub confidence: f32,
     /// Largest joint change between checked points of a path.
     pub check_spacing: f32,
+    /// Uninformative tests in a row after which the remaining candidates
+    /// are reported indistinguishable.
+    pub patience: u32,
 }
 
 impl Default for ExactSection {
@@ -281,6 +285,7 @@ impl Default for ExactSection {
             flip_probability: d.flip_probability,
             confidence: d.confidence,
             check_spacing: d.check_spacing,
+            patience: d.patience,
         }
     }
 }
@@ -293,6 +298,7 @@ impl ExactSection {
             flip_probability: self.flip_probability,
             confidence: self.confidence,
             check_spacing: self.check_spacing,
+            patience: self.patience,
         }
     }
 }

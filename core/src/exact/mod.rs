@@ -51,11 +51,19 @@ use rand_core::Rng;
 pub const MAX_SAMPLE: usize = 256;
 /// Most points checked along one motion.
 pub const MAX_CHECKS: usize = 256;
+/// At most this many candidates left to judge on: half the proposals go
+/// to configurations where two of them disagree.
+const FOCUS_CANDIDATES: usize = 8;
+/// Configurations drawn to find one where the candidates left disagree.
+const FOCUS_DRAWS: usize = 32;
 /// Most motions proposed for one test.
 pub const MAX_PROPOSALS: usize = 1024;
 /// Relative weight from which a candidate of a still arm is one whose
 /// reach the moving arm must keep clear of.
 const STILL_WEIGHT: f32 = 1e-3;
+/// A moving candidate within reach of still candidates that weigh this
+/// share of them all may touch them: its verdict is uncertain.
+const NEAR_SHARE: f32 = 0.01;
 /// Relative weight below which a candidate is dropped.
 const DROPPED_WEIGHT: f32 = 1e-9;
 
@@ -73,6 +81,9 @@ pub struct ExactParams {
     pub confidence: f32,
     /// Largest change of any joint between two checked points of a path.
     pub check_spacing: f32,
+    /// Tests in a row without an informative motion after which the
+    /// remaining candidates are reported indistinguishable.
+    pub patience: u32,
 }
 
 impl ExactParams {
@@ -83,11 +94,12 @@ impl ExactParams {
         flip_probability: 0.02,
         confidence: 0.999,
         check_spacing: 0.05,
+        patience: 50,
     };
 
     /// The name of the first parameter out of range.
     pub fn check(&self) -> Result<(), &'static str> {
-        let checks: [(bool, &'static str); 5] = [
+        let checks: [(bool, &'static str); 6] = [
             (self.proposals >= 1, "proposals must be at least 1"),
             (
                 (1..=MAX_SAMPLE).contains(&self.sample),
@@ -105,6 +117,7 @@ impl ExactParams {
                 self.check_spacing.is_finite() && self.check_spacing > 0.0,
                 "check_spacing must be positive",
             ),
+            (self.patience >= 1, "patience must be at least 1"),
         ];
         match checks.iter().find(|(ok, _)| !ok) {
             Some((_, message)) => Err(message),
@@ -131,13 +144,39 @@ const DROPPED: u8 = u8::MAX;
 
 /// The chosen test: where to move, which arm moves, and the reach of the
 /// still arms' likely candidates.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct ExactTest {
     pub target: JointVector,
     pub arm: u8,
     /// Expected information about the moving arm, in nats.
     pub gain: f32,
-    still: Option<Reach>,
+    still: Option<Still>,
+}
+
+/// The likely candidates of the still arms, posed where they are held: the
+/// reach of each with its weight, and the box around them all.
+#[derive(Clone, Debug, PartialEq)]
+struct Still {
+    around: Reach,
+    each: heapless::Vec<(Reach, f32), MAX_SAMPLE>,
+    total: f32,
+}
+
+impl Still {
+    /// Whether the candidates within `reach` weigh at least [`NEAR_SHARE`]
+    /// of them all.
+    fn near(&self, reach: &Reach) -> bool {
+        if reach.apart(&self.around) {
+            return false;
+        }
+        let within: f32 = self
+            .each
+            .iter()
+            .filter(|(r, _)| !r.apart(reach))
+            .map(|(_, w)| w)
+            .sum();
+        within >= NEAR_SHARE * self.total
+    }
 }
 
 /// What a candidate predicts for a motion.
@@ -162,6 +201,9 @@ pub struct Exact<const E: usize> {
     margin: u8,
     /// Per arm: how far a link may be from where a prediction puts it.
     contact_margin: [f32; MAX_ARMS],
+    /// Tests in a row for which no proposed motion could tell any two
+    /// relevant candidates apart.
+    uninformative: u32,
 }
 
 fn entropy(p: f32) -> f32 {
@@ -232,6 +274,7 @@ impl<const E: usize> Exact<E> {
             weights,
             margin: margin.max(1),
             contact_margin,
+            uninformative: 0,
         })
     }
 
@@ -244,6 +287,13 @@ impl<const E: usize> Exact<E> {
     /// Candidates scored, over all arms.
     pub fn candidates(&self) -> usize {
         self.scores.len()
+    }
+
+    /// Whether the last `patience` tests found no motion that tells the
+    /// candidates that still matter apart: they are indistinguishable by
+    /// contact, within the contact margin.
+    pub fn stuck(&self) -> bool {
+        self.uninformative >= self.params.patience
     }
 
     /// Candidates still scored, over all arms.
@@ -337,9 +387,22 @@ impl<const E: usize> Exact<E> {
             .unwrap_or_default()
     }
 
-    /// Up to `limit` of arm `arm`'s likeliest candidates, in index order:
-    /// every candidate of the levels that fit whole, and a uniform draw
-    /// from the first level that does not.
+    /// The deepest level whose candidates still matter to the stop rule:
+    /// a weight of at least a tenth of what the rule lets the rivals of
+    /// one arm weigh together.
+    fn deepest_relevant(&self) -> u8 {
+        let arms = self.factors.len().max(1) as f32;
+        let floor = (1.0 - self.params.confidence) / (10.0 * arms);
+        (0..=self.margin)
+            .take_while(|&d| self.weight(d) >= floor)
+            .last()
+            .unwrap_or(0)
+    }
+
+    /// Up to `limit` of arm `arm`'s likeliest candidates, in index order,
+    /// down to [`Exact::deepest_relevant`]: every candidate of the levels
+    /// that fit whole, and a uniform draw from the first level that does
+    /// not.
     fn likeliest(
         &self,
         arm: usize,
@@ -352,14 +415,18 @@ impl<const E: usize> Exact<E> {
             return;
         };
         let limit = limit.min(MAX_SAMPLE);
+        let deepest = self.deepest_relevant();
         let mut per_level = [0usize; 33];
-        for (_, d) in self.levels(factor) {
+        for (_, d) in self.levels(factor).filter(|&(_, d)| d <= deepest) {
             if let Some(n) = per_level.get_mut(usize::from(d)) {
                 *n += 1;
             }
         }
         let (mut whole, mut taken) = (0usize, 0usize);
-        while let Some(&n) = per_level.get(whole) {
+        while let Some(&n) = per_level
+            .get(whole)
+            .filter(|_| whole <= usize::from(deepest))
+        {
             if taken + n > limit {
                 break;
             }
@@ -371,7 +438,7 @@ impl<const E: usize> Exact<E> {
             let d_usize = usize::from(d);
             let take = if d_usize < whole {
                 true
-            } else if d_usize == whole && wanted > 0 {
+            } else if d_usize == whole && d <= deepest && wanted > 0 {
                 // Selection sampling: `wanted` of the `left` remaining.
                 let pick = below(rng, left) < wanted;
                 left = left.saturating_sub(1);
@@ -388,9 +455,9 @@ impl<const E: usize> Exact<E> {
         }
     }
 
-    /// The reach of the likely candidates of every arm but `moving`, held
-    /// at `q`: those of the likeliest whose weight is at least
-    /// [`STILL_WEIGHT`] of their arm's best.
+    /// The likely candidates of every arm but `moving`, held at `q`: those
+    /// of the likeliest whose weight is at least [`STILL_WEIGHT`] of their
+    /// arm's best.
     fn still_reach<S: ModelSpace>(
         &self,
         space: &S,
@@ -399,11 +466,11 @@ impl<const E: usize> Exact<E> {
         moving: usize,
         q: &JointVector,
         rng: &mut dyn Rng,
-    ) -> Option<Reach> {
+    ) -> Option<Still> {
         let motions = JointMotions::new(robot, q);
         let mut stack = ArmStack::new();
         let mut sample = heapless::Vec::new();
-        let mut reach: Option<Reach> = None;
+        let mut still: Option<Still> = None;
         for (a, (arm, factor)) in robot.arms().iter().zip(&self.factors).enumerate() {
             if a == moving {
                 continue;
@@ -418,13 +485,21 @@ impl<const E: usize> Exact<E> {
                 let slots = Self::slice(space, robot, factor, a, index);
                 let shared = shared_prefix(&previous, &slots);
                 if !stack.advance(robot, world, a as u8, &slots, shared, &motions) {
-                    let this = Reach::of(&stack.capsules);
-                    reach = Some(reach.map_or(this, |r| r.union(&this)));
+                    let reach = Reach::of(&stack.capsules);
+                    let weight = self.weight(level);
+                    let still = still.get_or_insert_with(|| Still {
+                        around: reach,
+                        each: heapless::Vec::new(),
+                        total: 0.0,
+                    });
+                    still.around = still.around.union(&reach);
+                    still.total += weight;
+                    let _ = still.each.push((reach, weight));
                 }
                 previous = slots;
             }
         }
-        reach
+        still
     }
 
     /// Chooses the next test from `q0`; `step` is the joint-space length
@@ -474,9 +549,14 @@ impl<const E: usize> Exact<E> {
             let proposals =
                 (budget / slices.len().max(1)).clamp(self.params.proposals, MAX_PROPOSALS);
             let share = proposals / open.len() + usize::from(turn < proposals % open.len());
-            for _ in 0..share.max(1) {
-                let target = propose(robot, arm, q0, step, rng);
+            let focused = slices.len() <= FOCUS_CANDIDATES;
+            for proposal in 0..share.max(1) {
                 let verdicts = verdicts.get_mut(..slices.len()).unwrap_or_default();
+                let target = if focused && proposal % 2 == 1 {
+                    focused_goal(&bounds, &screened, arm, &slices, q0, rng, verdicts)
+                } else {
+                    propose(robot, arm, q0, step, rng)
+                };
                 predict_path(
                     &bounds,
                     &screened,
@@ -513,7 +593,7 @@ impl<const E: usize> Exact<E> {
                         target,
                         arm: arm as u8,
                         gain,
-                        still,
+                        still: still.clone(),
                     };
                 }
             }
@@ -533,6 +613,11 @@ impl<const E: usize> Exact<E> {
         test: &ExactTest,
         collided: bool,
     ) {
+        self.uninformative = if test.gain > 0.0 {
+            0
+        } else {
+            self.uninformative.saturating_add(1)
+        };
         let arm = usize::from(test.arm);
         let Some(factor) = self.factors.get(arm).copied() else {
             return;
@@ -624,17 +709,34 @@ fn shared_prefix(a: &[Slot], b: &[Slot]) -> usize {
     a.iter().zip(b).take_while(|(x, y)| x == y).count()
 }
 
-/// A motion of arm `arm`'s joints alone, along the line from `q0` towards a
-/// uniform point within their limits: at least `step` long (or all the way),
-/// and anywhere up to the whole way, so that long sweeps reach what short
-/// steps do not.
-fn propose(
-    robot: &Robot,
+/// A configuration of arm `arm` at which two of the few `slices` left
+/// disagree: the first of [`FOCUS_DRAWS`] uniform draws where one surely
+/// touches and another is surely free, else the last draw. The motion to it
+/// is judged like any other.
+fn focused_goal(
+    bounds: &Bounds,
+    world: &ScreenedWorld<'_>,
     arm: usize,
+    slices: &[Slice],
     q0: &JointVector,
-    step: f32,
     rng: &mut dyn Rng,
+    verdicts: &mut [Verdict],
 ) -> JointVector {
+    let mut goal = *q0;
+    for _ in 0..FOCUS_DRAWS {
+        goal = random_goal(&bounds.shrunk, arm, q0, rng);
+        predict_path(
+            bounds, world, arm, slices, &goal, &goal, 1.0, None, verdicts,
+        );
+        if verdicts.contains(&Verdict::Touches) && verdicts.contains(&Verdict::Free) {
+            break;
+        }
+    }
+    goal
+}
+
+/// `q0` with arm `arm`'s joints drawn uniformly within their limits.
+fn random_goal(robot: &Robot, arm: usize, q0: &JointVector, rng: &mut dyn Rng) -> JointVector {
     let range = robot.arms().get(arm).map_or(0..0, Arm::positions);
     let mut goal = *q0;
     for (index, (value, module)) in goal
@@ -647,6 +749,21 @@ fn propose(
             *value = uniform(rng, module.joint.lower, module.joint.upper);
         }
     }
+    goal
+}
+
+/// A motion of arm `arm`'s joints alone, along the line from `q0` towards a
+/// uniform point within their limits: at least `step` long (or all the way),
+/// and anywhere up to the whole way, so that long sweeps reach what short
+/// steps do not.
+fn propose(
+    robot: &Robot,
+    arm: usize,
+    q0: &JointVector,
+    step: f32,
+    rng: &mut dyn Rng,
+) -> JointVector {
+    let goal = random_goal(robot, arm, q0, rng);
     let distance = q0.distance(&goal);
     let shortest = if distance > step {
         step / distance
@@ -687,7 +804,7 @@ fn predict_path(
     q0: &JointVector,
     target: &JointVector,
     spacing: f32,
-    still: Option<&Reach>,
+    still: Option<&Still>,
     out: &mut [Verdict],
 ) {
     let largest = q0
@@ -748,7 +865,7 @@ struct Path<'a, 'w> {
 impl Path<'_, '_> {
     /// Sweeps the slices not marked `Skip` with `robot`'s capsules: a slice
     /// that touches at a point is not posed at the later ones.
-    fn sweep(&self, robot: &Robot, still: Option<&Reach>, found: &mut [Contact]) {
+    fn sweep(&self, robot: &Robot, still: Option<&Still>, found: &mut [Contact]) {
         let Some(mount) = robot.arms().get(self.arm).map(|a| a.mount) else {
             return;
         };
@@ -768,8 +885,8 @@ impl Path<'_, '_> {
                 previous = slots;
                 if touches {
                     *contact = Contact::Touches;
-                } else if let Some(reach) = still
-                    && !Reach::of(&stack.capsules).apart(reach)
+                } else if let Some(still) = still
+                    && still.near(&Reach::of(&stack.capsules))
                 {
                     *contact = Contact::Near;
                 }
