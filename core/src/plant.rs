@@ -372,6 +372,78 @@ mod tests {
         assert_eq!(new(q(&[0.0]), INCREMENT), None);
     }
 
+    /// Under either joint reading the plant, `model_collides` and the
+    /// batch predictor agree on every model at every joint vector, so a
+    /// model equal to the truth predicts exactly what the robot does; and
+    /// the two readings are different kinematics for a moved module.
+    #[test]
+    fn predictions_and_the_plant_share_the_joint_reading() {
+        use crate::kinematics::JointReading;
+        use crate::predict::Predictor;
+        let world = testing::baxter_like_world();
+        let start = testing::baxter_like_start();
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(17);
+        let by_module = testing::baxter_like();
+        let by_position = by_module.clone().with_joint_reading(JointReading::Position);
+        let space = OrderSpace::new(&by_module).unwrap();
+        let models = testing::families(&space, &mut rng, 6, 5);
+        let members: std::vec::Vec<u16> = (0..models.len() as u16).collect();
+        let mut scratch = PosedRobot::default();
+        let (mut differ, mut collide, mut agree) = (0, 0, 0);
+        for robot in [&by_module, &by_position] {
+            let truth = draw_truth(&space, robot, &world, &start, &mut rng, 1000).unwrap();
+            let mut plant = Plant::new(
+                robot.clone(),
+                world.clone(),
+                truth,
+                start,
+                INCREMENT,
+                SensorPdf::Uniform,
+                0,
+            )
+            .unwrap();
+            let mut predictor: Predictor<'_, 48, 512> = Predictor::new(robot, &world, &models);
+            predictor.plan(&members);
+            for _ in 0..200 {
+                let mut target = start;
+                for (value, module) in target.as_mut_slice().iter_mut().zip(robot.modules()) {
+                    *value =
+                        crate::random::uniform(&mut rng, module.joint.lower, module.joint.upper);
+                }
+                let q = start.lerp(&target, crate::random::uniform(&mut rng, 0.0, 0.6));
+                let motions = JointMotions::new(robot, &q);
+                let truth_collides = model_collides(robot, &world, &truth, &motions, &mut scratch);
+                assert_eq!(plant.in_contact(&q), truth_collides);
+                collide += usize::from(truth_collides);
+                let mut undecided = std::vec![true; members.len()];
+                predictor.find_contacts(&motions, &mut undecided, &mut scratch);
+                for (model, free) in models.iter().zip(&undecided) {
+                    let collides = model_collides(robot, &world, model, &motions, &mut scratch);
+                    assert_eq!(*free, !collides, "{model} at {q:?}");
+                    let other = if robot.joint_reading() == JointReading::Module {
+                        &by_position
+                    } else {
+                        &by_module
+                    };
+                    let other_motions = JointMotions::new(other, &q);
+                    let elsewhere =
+                        model_collides(other, &world, model, &other_motions, &mut scratch);
+                    differ += usize::from(collides != elsewhere);
+                    agree += usize::from(collides == elsewhere);
+                }
+            }
+        }
+        assert!(
+            collide > 20,
+            "premise: the truth collides sometimes ({collide})"
+        );
+        assert!(
+            differ > 100 && agree > 100,
+            "premise: the readings differ ({differ} of {})",
+            differ + agree
+        );
+    }
+
     #[test]
     fn draw_truth_returns_models_free_at_the_start() {
         let robot = testing::robot(1, 4);

@@ -182,7 +182,11 @@ impl ArmStack {
                 .copied()
                 .unwrap_or(Pose::identity());
             if let Some(module) = robot.module(usize::from(slot.module)) {
-                frame *= motions.motion(usize::from(slot.module), slot.axis);
+                let first = robot
+                    .arms()
+                    .get(usize::from(arm))
+                    .map_or(0, |a| a.positions().start);
+                frame *= motions.motion(robot.joint_index(first + position, slot), slot.axis);
                 // Positions more than `skip` back: the pairs `collides` tests.
                 let far = if position > skip {
                     self.start(position - skip)

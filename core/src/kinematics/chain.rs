@@ -3,9 +3,10 @@ use crate::capacity::{MAX_ARMS, MAX_CAPSULES, MAX_MODULES};
 use crate::geometry::{Capsule, Pose, Sphere, Translation, Vector};
 use nalgebra::{Quaternion, UnitQuaternion};
 
-/// The joint motions of every module at one joint vector. They depend on the
-/// joint value and the axis only, not on where a model puts the module, so
-/// one `JointMotions` serves every candidate model at that joint vector.
+/// The motions of every joint at one joint vector (joint `i`: value `q_i`,
+/// kind of module `i`'s joint). They depend on the joint value and the axis
+/// only, not on the model, so one `JointMotions` serves every candidate
+/// model at that joint vector.
 #[derive(Clone, Copy, Debug)]
 pub struct JointMotions {
     q: JointVector,
@@ -42,15 +43,16 @@ impl JointMotions {
         &self.q
     }
 
-    /// The motion of module `module`'s joint about (or along) `axis`.
+    /// The motion of joint `joint` (see [`Robot::joint_index`]) about (or
+    /// along) `axis`.
     #[inline]
-    pub fn motion(&self, module: usize, axis: Axis) -> Pose {
+    pub fn motion(&self, joint: usize, axis: Axis) -> Pose {
         let (s, c) = (
-            self.half_sin.get(module).copied().unwrap_or(0.0),
-            self.half_cos.get(module).copied().unwrap_or(1.0),
+            self.half_sin.get(joint).copied().unwrap_or(0.0),
+            self.half_cos.get(joint).copied().unwrap_or(1.0),
         );
-        if self.prismatic.get(module).copied().unwrap_or(false) {
-            let offset = axis.unit() * self.q.get(module);
+        if self.prismatic.get(joint).copied().unwrap_or(false) {
+            let offset = axis.unit() * self.q.get(joint);
             return Pose::from_parts(Translation::from(offset), UnitQuaternion::identity());
         }
         let q = match axis {
@@ -102,7 +104,7 @@ pub fn pose_robot(robot: &Robot, model: &Model, motions: &JointMotions, out: &mu
                 continue;
             };
             let joint_axis = frame.rotation * slot.axis.unit();
-            frame *= motions.motion(usize::from(slot.module), slot.axis);
+            frame *= motions.motion(robot.joint_index(position, slot), slot.axis);
             let _ = out.joint_frames.push((frame, joint_axis));
             let in_arm = (position - arm.positions().start) as u8;
             for capsule in &module.link.capsules {

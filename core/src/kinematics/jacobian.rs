@@ -9,13 +9,15 @@ use nalgebra::{Matrix3, Vector3};
 pub fn tip_sigma_max(robot: &Robot, model: &Model, q: &JointVector) -> f32 {
     let mut posed = PosedRobot::default();
     pose_robot(robot, model, &JointMotions::new(robot, q), &mut posed);
-    let mut frames = posed.joint_frames.iter().zip(model.slots());
+    let mut frames = posed.joint_frames.iter().zip(model.slots()).enumerate();
     let mut sigma: f32 = 0.0;
     for (arm, tip) in robot.arms().iter().zip(&posed.tips) {
         // J Jᵀ = Σ_columns c cᵀ (3×3), so no n-column matrix is needed.
         let mut jjt = Matrix3::<f32>::zeros();
-        for ((frame, axis), slot) in frames.by_ref().take(usize::from(arm.len)) {
-            let kind = robot.module(usize::from(slot.module)).map(|m| m.joint.kind);
+        for (position, ((frame, axis), slot)) in frames.by_ref().take(usize::from(arm.len)) {
+            let kind = robot
+                .module(robot.joint_index(position, slot))
+                .map(|m| m.joint.kind);
             let column: Vector3<f32> = match kind {
                 Some(JointKind::Prismatic) => *axis,
                 _ => axis.cross(&(tip.translation.vector - frame.translation.vector)),

@@ -1,4 +1,4 @@
-use super::{JointKind, JointVector, Module};
+use super::{JointKind, JointVector, Module, Slot};
 use crate::capacity::{MAX_ARMS, MAX_MODULES};
 use crate::geometry::Pose;
 
@@ -48,12 +48,31 @@ impl core::fmt::Display for RobotError {
     }
 }
 
+/// Which joint value drives a module once a model has moved it.
+///
+/// The joint vector `q` has one value per joint, joint `i` being the joint
+/// of module `i` as described (its limits, kind, accuracy and velocity).
+/// When a model puts module `m` at chain position `p`:
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum JointReading {
+    /// `q_m`: the value travels with the module. A real modular robot is
+    /// commanded per module (per node id), so this is its kinematics.
+    #[default]
+    Module,
+    /// `q_p`: the value stays with the chain position, as eq. 2 of the paper
+    /// reads (`X_φ1(q) X_φ2(q) …` with joint `i` limited by `q_min,i`,
+    /// `q_max,i`): moving a module moves its link geometry and its axis,
+    /// while joint `p` keeps its value, limits, kind and accuracy.
+    Position,
+}
+
 /// The modules, the arms they form, and which self-collisions are checked.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Robot {
     modules: heapless::Vec<Module, MAX_MODULES>,
     arms: heapless::Vec<Arm, MAX_ARMS>,
     neighbour_skip: u8,
+    joints: JointReading,
 }
 
 impl Robot {
@@ -90,7 +109,29 @@ impl Robot {
             modules,
             arms,
             neighbour_skip,
+            joints: JointReading::Module,
         })
+    }
+
+    /// The same robot with joint values read as `joints` says
+    /// ([`JointReading::Module`] unless set).
+    pub fn with_joint_reading(mut self, joints: JointReading) -> Robot {
+        self.joints = joints;
+        self
+    }
+
+    pub fn joint_reading(&self) -> JointReading {
+        self.joints
+    }
+
+    /// The index into the joint vector (and [`super::JointMotions`]) of the
+    /// joint that drives `slot` at global chain position `position`.
+    #[inline]
+    pub fn joint_index(&self, position: usize, slot: &Slot) -> usize {
+        match self.joints {
+            JointReading::Module => usize::from(slot.module),
+            JointReading::Position => position,
+        }
     }
 
     pub fn modules(&self) -> &[Module] {

@@ -142,6 +142,76 @@ fn prismatic_joints_slide_along_their_axis() {
 }
 
 #[test]
+fn joint_values_follow_the_module_or_the_chain_position() {
+    // Two straight links about X on (0, 0, 0.5), 0.3 m (module 0) then
+    // 0.2 m (module 1); a link turned by q about X points along
+    // (0, -sin q, cos q). The swapped model puts module 1 first.
+    let by_module = two_links();
+    assert_eq!(by_module.joint_reading(), JointReading::Module);
+    let by_position = two_links().with_joint_reading(JointReading::Position);
+    assert_eq!(by_position.joint_reading(), JointReading::Position);
+    let mut swapped = Model::nominal(&by_module);
+    swapped.slots_mut().swap(0, 1);
+    let (first, second) = (swapped.slots()[0], swapped.slots()[1]);
+    assert_eq!(
+        (
+            by_module.joint_index(0, &first),
+            by_module.joint_index(1, &second)
+        ),
+        (1, 0)
+    );
+    assert_eq!(
+        (
+            by_position.joint_index(0, &first),
+            by_position.joint_index(1, &second)
+        ),
+        (0, 1)
+    );
+    let values = [FRAC_PI_2, 0.0];
+
+    // Module: q_0 = π/2 travels with module 0 to position 1. Module 1 stands
+    // straight up (q_1 = 0), module 0 then turns to -y.
+    let out = posed(&by_module, &swapped, &values);
+    assert_capsule(&out, 0, [0.0, 0.0, 0.5], [0.0, 0.0, 0.7]);
+    assert_capsule(&out, 1, [0.0, 0.0, 0.7], [0.0, -0.3, 0.7]);
+
+    // Position: q_0 = π/2 stays at position 0 and turns module 1 there to
+    // -y; module 0 at position 1 keeps q_1 = 0 and carries straight on.
+    let out = posed(&by_position, &swapped, &values);
+    assert_capsule(&out, 0, [0.0, 0.0, 0.5], [0.0, -0.2, 0.5]);
+    assert_capsule(&out, 1, [0.0, -0.2, 0.5], [0.0, -0.5, 0.5]);
+    assert!((out.tips[0].translation.vector - Vector::new(0.0, -0.5, 0.5)).norm() < 1e-5);
+
+    // As built, both readings are one kinematics.
+    let nominal = Model::nominal(&by_module);
+    for values in [[0.3, -1.1], [FRAC_PI_2, 0.7]] {
+        let (a, b) = (
+            posed(&by_module, &nominal, &values),
+            posed(&by_position, &nominal, &values),
+        );
+        assert_eq!(a.capsules, b.capsules);
+    }
+
+    // On a second arm the index is the global chain position: swapping the
+    // modules of arm 1 (positions 2 and 3) leaves q_2 at position 2.
+    let arms = [
+        (Pose::translation(0.0, 0.0, 0.5), &[0.3, 0.2][..]),
+        (Pose::translation(0.0, 1.0, 0.5), &[0.3, 0.2][..]),
+    ];
+    let two_arms = testing::straight_robot(&arms, 0.02, Axis::X, 0.01, 1);
+    let two_arms_by_position = two_arms.clone().with_joint_reading(JointReading::Position);
+    let mut swapped = Model::nominal(&two_arms);
+    swapped.slots_mut().swap(2, 3);
+    let values = [0.0, 0.0, FRAC_PI_2, 0.0];
+    let out = posed(&two_arms_by_position, &swapped, &values);
+    assert_capsule(&out, 2, [0.0, 1.0, 0.5], [0.0, 0.8, 0.5]);
+    assert_capsule(&out, 3, [0.0, 0.8, 0.5], [0.0, 0.5, 0.5]);
+    let out = posed(&two_arms, &swapped, &values);
+    assert_capsule(&out, 2, [0.0, 1.0, 0.5], [0.0, 1.0, 0.7]);
+    assert_capsule(&out, 3, [0.0, 1.0, 0.7], [0.0, 0.7, 0.7]);
+}
+
+#[test]
 fn twisted_test_modules_and_two_arms() {
     // testing::module: capsule from 0.05 to L - 0.05 along z, the next
     // joint frame L up and turned +90° about x.
@@ -340,7 +410,15 @@ fn tip_sigma_max_matches_a_numeric_jacobian() {
     let mut modules: Vec<Module> = testing::robot(2, 3).modules().to_vec();
     modules[1].joint.kind = JointKind::Prismatic;
     let mixed = Robot::new(&modules, testing::robot(2, 3).arms(), 1).unwrap();
-    for robot in [testing::robot(1, 4), testing::robot(2, 3), mixed] {
+    // Under the position reading the prismatic joint is that of position 1,
+    // whichever module a model puts there.
+    let mixed_by_position = mixed.clone().with_joint_reading(JointReading::Position);
+    for robot in [
+        testing::robot(1, 4),
+        testing::robot(2, 3),
+        mixed,
+        mixed_by_position,
+    ] {
         let space = crate::space::OrderSpace::new(&robot).unwrap();
         for _ in 0..50 {
             let model = crate::space::ModelSpace::random(&space, &mut rng);
