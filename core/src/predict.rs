@@ -654,7 +654,11 @@ mod tests {
     fn order_space_verdicts_are_those_of_model_collides() {
         let robot = testing::baxter_like();
         let world = testing::baxter_like_world();
-        let space = OrderSpace::new(&robot).unwrap();
+        // Families as diverse as the coverage premises were set for.
+        let space = OrderSpace::new(&robot)
+            .unwrap()
+            .with_mutation_rate(1.0 / 7.0)
+            .unwrap();
         let start = testing::baxter_like_start();
         let open = World::new(&[]).unwrap();
         for seed in 0..4 {

@@ -5,8 +5,8 @@ use rand_core::Rng;
 
 /// Joint axes: every position not in `known` turns about X, Y or Z of its
 /// joint frame; modules stay in the built order. M = 3^(unknown). Mutation:
-/// each unknown axis becomes one of the other two with probability
-/// 1/(unknown).
+/// each unknown axis becomes one of the other two with the mutation rate,
+/// by default the paper's 1/(unknown) (its 1/(N − 1), axes 2 through N).
 #[derive(Clone, Debug)]
 pub struct AxesSpace {
     nominal: Model,
@@ -14,6 +14,7 @@ pub struct AxesSpace {
     known: u32,
     unknown: usize,
     size: u64,
+    mutation_rate: f32,
 }
 
 impl AxesSpace {
@@ -39,7 +40,20 @@ impl AxesSpace {
             known: mask,
             unknown,
             size,
+            mutation_rate: 1.0 / unknown as f32,
         })
+    }
+
+    /// The same space with each unknown axis changing with probability
+    /// `rate`, which must be in (0, 1].
+    pub fn with_mutation_rate(mut self, rate: f32) -> Result<Self, SpaceError> {
+        self.mutation_rate = super::check_mutation_rate(rate)?;
+        Ok(self)
+    }
+
+    /// The probability that an unknown axis changes in [`ModelSpace::mutate`].
+    pub fn mutation_rate(&self) -> f32 {
+        self.mutation_rate
     }
 
     fn is_known(&self, position: usize) -> bool {
@@ -68,9 +82,8 @@ impl ModelSpace for AxesSpace {
 
     fn mutate(&self, parent: &Model, rng: &mut dyn Rng) -> Model {
         let mut child = *parent;
-        let p = 1.0 / self.unknown as f32;
         for (position, slot) in child.slots_mut().iter_mut().enumerate() {
-            if !self.is_known(position) && chance(rng, p) {
+            if !self.is_known(position) && chance(rng, self.mutation_rate) {
                 let shift = 1 + below(rng, 2);
                 slot.axis = Axis::from_index((slot.axis.index() + shift) % 3).unwrap_or(Axis::Z);
             }

@@ -25,6 +25,8 @@ pub enum SpaceError {
     UnknownPosition { position: usize },
     /// Every element is known: there is nothing to identify.
     Empty,
+    /// A mutation rate outside (0, 1].
+    BadMutationRate,
 }
 
 impl core::fmt::Display for SpaceError {
@@ -35,7 +37,17 @@ impl core::fmt::Display for SpaceError {
                 write!(f, "chain position {position} does not exist")
             }
             SpaceError::Empty => f.write_str("nothing is unknown: the model space has one model"),
+            SpaceError::BadMutationRate => f.write_str("expected a mutation rate in (0, 1]"),
         }
+    }
+}
+
+/// `rate` if it is a probability in (0, 1].
+fn check_mutation_rate(rate: f32) -> Result<f32, SpaceError> {
+    if rate > 0.0 && rate <= 1.0 {
+        Ok(rate)
+    } else {
+        Err(SpaceError::BadMutationRate)
     }
 }
 

@@ -5,14 +5,17 @@ use crate::random::{below, chance};
 use rand_core::Rng;
 
 /// Module order: each arm's modules in any order, each keeping its own axis.
-/// M = Π (N_arm!). Mutation: each position of an arm swaps, with probability
-/// 1/N_arm, with another random position of that arm.
+/// M = Π (N_arm!). Mutation: each position swaps, with the mutation rate,
+/// with another random position of its arm (the modules of each arm are
+/// known). The rate defaults to the paper's 1/N, N the modules of the whole
+/// model (1/14 for Baxter).
 #[derive(Clone, Debug)]
 pub struct OrderSpace {
     nominal: Model,
     /// (first position, length) of each arm.
     arms: heapless::Vec<(usize, usize), MAX_ARMS>,
     size: u64,
+    mutation_rate: f32,
 }
 
 fn factorial(n: usize) -> Option<u64> {
@@ -36,7 +39,20 @@ impl OrderSpace {
             nominal: Model::nominal(robot),
             arms,
             size,
+            mutation_rate: 1.0 / robot.module_count() as f32,
         })
+    }
+
+    /// The same space with each position swapping with probability `rate`,
+    /// which must be in (0, 1].
+    pub fn with_mutation_rate(mut self, rate: f32) -> Result<Self, SpaceError> {
+        self.mutation_rate = super::check_mutation_rate(rate)?;
+        Ok(self)
+    }
+
+    /// The probability that a position starts a swap in [`ModelSpace::mutate`].
+    pub fn mutation_rate(&self) -> f32 {
+        self.mutation_rate
     }
 
     /// Each module's axis as built: it travels with the module.
@@ -83,9 +99,8 @@ impl ModelSpace for OrderSpace {
             let Some(arm) = slots.get_mut(first..first + len) else {
                 continue;
             };
-            let p = 1.0 / len as f32;
             for i in 0..len {
-                if len > 1 && chance(rng, p) {
+                if len > 1 && chance(rng, self.mutation_rate) {
                     // Another position: uniform over the other len - 1.
                     let mut j = below(rng, len - 1);
                     if j >= i {

@@ -45,12 +45,10 @@ fn order_rank_is_a_bijection_on_a_small_space() {
     check_round_trips(&space, true);
 }
 
-#[test]
-fn order_mutation_swaps_within_an_arm_about_once() {
-    let robot = testing::robot(2, 7);
-    let space = OrderSpace::new(&robot).unwrap();
+/// Mean modules a child of the nominal model has moved, over 20,000.
+fn mean_displaced(space: &OrderSpace, robot: &crate::kinematics::Robot) -> f64 {
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
-    let parent = Model::nominal(&robot);
+    let parent = Model::nominal(robot);
     let trials = 20_000;
     let mut moved = 0;
     for _ in 0..trials {
@@ -61,10 +59,51 @@ fn order_mutation_swaps_within_an_arm_about_once() {
         }
         moved += space.wrong_elements(&child, &parent);
     }
-    // Each of 14 positions starts a swap with p = 1/7 and a swap moves two
-    // modules (less when swaps undo each other): about 4 per child.
-    let mean = moved as f64 / trials as f64;
+    moved as f64 / trials as f64
+}
+
+#[test]
+fn order_mutation_swaps_within_an_arm_about_once() {
+    let robot = testing::robot(2, 7);
+    let space = OrderSpace::new(&robot).unwrap();
+    // The paper's 1/N over all N = 14 modules: each of 14 positions starts
+    // a swap with p = 1/14 and a swap moves two modules (less when swaps
+    // undo each other): about 2 per child.
+    assert_eq!(space.mutation_rate(), 1.0 / 14.0);
+    let mean = mean_displaced(&space, &robot);
+    assert!((1.6..2.1).contains(&mean), "mean displaced modules {mean}");
+    // 1/7 (one per arm of 7): about 4.
+    let per_arm = space.with_mutation_rate(1.0 / 7.0).unwrap();
+    assert_eq!(per_arm.mutation_rate(), 1.0 / 7.0);
+    let mean = mean_displaced(&per_arm, &robot);
     assert!((3.0..4.5).contains(&mean), "mean displaced modules {mean}");
+}
+
+#[test]
+fn mutation_rates_outside_zero_to_one_are_refused() {
+    let robot = testing::robot(2, 7);
+    let order = OrderSpace::new(&robot).unwrap();
+    let axes = AxesSpace::new(&robot, &[0]).unwrap();
+    for rate in [0.0, -0.1, 1.01, f32::NAN, f32::INFINITY] {
+        assert_eq!(
+            order.clone().with_mutation_rate(rate).err(),
+            Some(SpaceError::BadMutationRate),
+            "{rate}"
+        );
+        assert_eq!(
+            axes.clone().with_mutation_rate(rate).err(),
+            Some(SpaceError::BadMutationRate),
+            "{rate}"
+        );
+    }
+    assert_eq!(
+        order.with_mutation_rate(1.0).map(|s| s.mutation_rate()),
+        Ok(1.0)
+    );
+    assert_eq!(
+        axes.with_mutation_rate(1e-3).map(|s| s.mutation_rate()),
+        Ok(1e-3)
+    );
 }
 
 #[test]
@@ -82,7 +121,12 @@ fn axes_space_keeps_known_axes() {
         changed += space.wrong_elements(&child, &nominal);
     }
     // 13 unknown axes, each changed with p = 1/13: one per child on average.
+    assert_eq!(space.mutation_rate(), 1.0 / 13.0);
     assert!((0.9..1.1).contains(&(changed as f64 / 10_000.0)));
+    // A rate of 1: every unknown axis changes.
+    let all = space.with_mutation_rate(1.0).unwrap();
+    let child = all.mutate(&nominal, &mut rng);
+    assert_eq!(all.wrong_elements(&child, &nominal), 13);
 }
 
 #[test]
