@@ -12,7 +12,9 @@ use crate::space::AnySpace;
 use bodyschema_core::evolve::EvolutionParams;
 use bodyschema_core::geometry::{Capsule, Cuboid, HalfSpace, Point, Pose, Sphere, Vector};
 use bodyschema_core::identify::{Params, StopRule};
-use bodyschema_core::kinematics::{Arm, Axis, Joint, JointKind, JointVector, Link, Module, Robot};
+use bodyschema_core::kinematics::{
+    Arm, Axis, Joint, JointKind, JointReading, JointVector, Link, Module, Robot,
+};
 use bodyschema_core::select::{SelectParams, SensorPdf};
 use bodyschema_core::space::{AxesSpace, OrderSpace};
 use bodyschema_core::world::{Shape, World};
@@ -36,6 +38,14 @@ pub const EMBEDDED: &[(&str, &str)] = &[
     (
         "arm4-order.toml",
         include_str!("../../configs/arm4-order.toml"),
+    ),
+    (
+        "paper-order.toml",
+        include_str!("../../configs/paper-order.toml"),
+    ),
+    (
+        "paper-axes.toml",
+        include_str!("../../configs/paper-axes.toml"),
     ),
 ];
 
@@ -160,6 +170,38 @@ struct ProblemSection {
     /// Axes only: chain positions whose axis is known.
     #[serde(default)]
     known_axes: Option<Vec<usize>>,
+    /// Which joint value drives a module a model moves; omitted: `module`.
+    #[serde(default)]
+    joints: JointsName,
+}
+
+/// `[problem] joints`: see [`JointReading`].
+#[derive(Deserialize, Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum JointsName {
+    /// The joint value travels with its module (a real robot, commanded per
+    /// module).
+    #[default]
+    Module,
+    /// Joint `i` keeps `q_i` at chain position `i` (the paper's eq. 2).
+    Position,
+}
+
+impl JointsName {
+    /// As written in the config.
+    pub fn label(self) -> &'static str {
+        match self {
+            JointsName::Module => "module",
+            JointsName::Position => "position",
+        }
+    }
+
+    pub fn reading(self) -> JointReading {
+        match self {
+            JointsName::Module => JointReading::Module,
+            JointsName::Position => JointReading::Position,
+        }
+    }
 }
 
 #[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
@@ -214,6 +256,11 @@ pub struct AlgorithmSection {
     /// Tests the confident stop rule needs; omitted: 3 iterations' worth.
     #[serde(default)]
     pub confirm_tests: Option<u32>,
+    /// Per-element probability of the exchange operator, in (0, 1];
+    /// omitted: the paper's, 1/N over all N modules (order) or 1/(unknown
+    /// axes) (axes).
+    #[serde(default)]
+    pub mutation_rate: Option<f32>,
 }
 
 fn default_sensor_pdf() -> SensorPdfName {
@@ -540,6 +587,8 @@ pub struct Problem {
     pub source: String,
     pub setup: RobotSetup,
     pub space_name: SpaceName,
+    /// `[problem] joints`; the robot carries it as its [`JointReading`].
+    pub joints: JointsName,
     pub space: AnySpace,
     pub algorithm: AlgorithmSection,
     pub simulation: SimulationSection,
@@ -553,7 +602,10 @@ impl Problem {
         let source = Source::parse(spec);
         let file: ProblemFile = parse_toml(&source)?;
         let robot_source = source.sibling(&file.robot);
-        let setup = load_robot(&robot_source)?;
+        let mut setup = load_robot(&robot_source)?;
+        setup.robot = setup
+            .robot
+            .with_joint_reading(file.problem.joints.reading());
         let error = |key: &str, message: String| ConfigError {
             file: source.name(),
             line: None,
@@ -576,10 +628,17 @@ impl Problem {
             }
         }
         .map_err(|e| error("problem.space", e.to_string()))?;
+        let space = match file.algorithm.mutation_rate {
+            Some(rate) => space
+                .with_mutation_rate(rate)
+                .map_err(|e| error("algorithm.mutation_rate", format!("{e}, found {rate}")))?,
+            None => space,
+        };
         let problem = Problem {
             source: source.name(),
             setup,
             space_name: file.problem.space,
+            joints: file.problem.joints,
             space,
             algorithm: file.algorithm,
             simulation: file.simulation,
@@ -899,7 +958,13 @@ mod tests {
 
     #[test]
     fn every_shipped_config_loads() {
-        for name in ["baxter-order.toml", "baxter-axes.toml", "arm4-order.toml"] {
+        for name in [
+            "baxter-order.toml",
+            "baxter-axes.toml",
+            "arm4-order.toml",
+            "paper-order.toml",
+            "paper-axes.toml",
+        ] {
             let problem = Problem::load(&format!("{EMBEDDED_PREFIX}{name}")).unwrap();
             assert!(problem.params(StopRule::Truth).is_ok(), "{name}");
         }
@@ -964,6 +1029,57 @@ mod tests {
         let error = load_error("shapes", &shipped_problem(), Some(&robot));
         assert_eq!(error.key, "obstacle[1]");
         assert!(error.message.contains("exactly one of"), "{error}");
+    }
+
+    #[test]
+    fn joints_and_mutation_rate_default_to_the_module_reading_and_the_papers_rate() {
+        let load = |name: &str| Problem::load(&format!("{EMBEDDED_PREFIX}{name}")).unwrap();
+        let order = load("baxter-order.toml");
+        assert_eq!(order.joints, JointsName::Module);
+        assert_eq!(order.setup.robot.joint_reading(), JointReading::Module);
+        assert_eq!(order.space.mutation_rate(), 1.0 / 14.0, "1/N, N = 14");
+        assert_eq!(load("baxter-axes.toml").space.mutation_rate(), 1.0 / 13.0);
+        assert_eq!(load("arm4-order.toml").space.mutation_rate(), 1.0 / 4.0);
+        for name in ["paper-order.toml", "paper-axes.toml"] {
+            let paper = load(name);
+            assert_eq!(paper.joints, JointsName::Position, "{name}");
+            assert_eq!(paper.setup.robot.joint_reading(), JointReading::Position);
+        }
+        assert_eq!(load("paper-order.toml").space.mutation_rate(), 1.0 / 14.0);
+        assert_eq!(load("paper-axes.toml").space.mutation_rate(), 1.0 / 13.0);
+
+        let with = |problem: &str, algorithm: &str| {
+            shipped_problem()
+                .replace(
+                    "space = \"order\"",
+                    &format!("space = \"order\"\n{problem}"),
+                )
+                .replace(
+                    "max_redraws = 100",
+                    &format!("max_redraws = 100\n{algorithm}"),
+                )
+        };
+        let path = write(
+            "joints-position",
+            &with("joints = \"position\"", "mutation_rate = 0.5"),
+            None,
+        );
+        let problem = Problem::load(path.to_str().unwrap()).unwrap();
+        assert_eq!(problem.setup.robot.joint_reading(), JointReading::Position);
+        assert_eq!(problem.space.mutation_rate(), 0.5);
+
+        let error = load_error("joints-bad", &with("joints = \"node\"", ""), None);
+        assert_eq!(error.key, "problem.joints");
+        assert!(error.message.contains("position"), "{error}");
+        for rate in ["0.0", "-0.25", "1.5", "nan"] {
+            let error = load_error(
+                "rate-bad",
+                &with("", &format!("mutation_rate = {rate}")),
+                None,
+            );
+            assert_eq!(error.key, "algorithm.mutation_rate", "{rate}: {error}");
+            assert!(error.message.contains("(0, 1]"), "{error}");
+        }
     }
 
     #[test]

@@ -271,6 +271,10 @@ pub struct Summary {
     pub space: String,
     pub population: usize,
     pub alpha: usize,
+    /// `[problem] joints`: `module` or `position`.
+    pub joints: String,
+    /// Per-element probability of the exchange operator.
+    pub mutation_rate: f64,
     pub trials: usize,
     pub seed: u64,
     pub success_rate: f64,
@@ -332,6 +336,8 @@ impl Summary {
             space: format!("{:?}", problem.space_name).to_lowercase(),
             population: params.population,
             alpha: params.selection.proposals,
+            joints: problem.joints.label().into(),
+            mutation_rate: f64::from(problem.space.mutation_rate()),
             trials,
             seed,
             success_rate: results.iter().filter(|r| r.success()).count() as f64
@@ -366,6 +372,8 @@ impl Summary {
             "space": self.space,
             "population": self.population,
             "alpha": self.alpha,
+            "joints": self.joints,
+            "mutation_rate": self.mutation_rate,
             "trials": self.trials,
             "seed": self.seed,
             "success_rate": self.success_rate,

@@ -1,7 +1,7 @@
 //! One model-space type for the drivers: order or axes, chosen by config.
 
 use bodyschema_core::kinematics::Model;
-use bodyschema_core::space::{AxesSpace, ModelSpace, OrderSpace};
+use bodyschema_core::space::{AxesSpace, ModelSpace, OrderSpace, SpaceError};
 use rand_core::Rng;
 
 #[derive(Clone, Debug)]
@@ -11,6 +11,23 @@ pub enum AnySpace {
 }
 
 impl AnySpace {
+    /// The same space with its exchange operator's per-element probability
+    /// set to `rate`, in (0, 1].
+    pub fn with_mutation_rate(self, rate: f32) -> Result<AnySpace, SpaceError> {
+        Ok(match self {
+            AnySpace::Order(space) => AnySpace::Order(space.with_mutation_rate(rate)?),
+            AnySpace::Axes(space) => AnySpace::Axes(space.with_mutation_rate(rate)?),
+        })
+    }
+
+    /// The per-element probability of the exchange operator.
+    pub fn mutation_rate(&self) -> f32 {
+        match self {
+            AnySpace::Order(space) => space.mutation_rate(),
+            AnySpace::Axes(space) => space.mutation_rate(),
+        }
+    }
+
     fn inner(&self) -> &dyn ModelSpace {
         match self {
             AnySpace::Order(space) => space,

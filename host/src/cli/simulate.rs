@@ -87,6 +87,10 @@ pub fn run(args: Args) -> Result<(), CliError> {
         seed
     );
     println!(
+        "joints: {} reading, mutation rate {:.4}",
+        summary.joints, summary.mutation_rate
+    );
+    println!(
         "| space | μ+λ | α | success % | h_abs(φ_g) | cand. models | cand. model rate % | tests performed | total test length [rad] |"
     );
     println!("|---|---|---|---|---|---|---|---|---|");

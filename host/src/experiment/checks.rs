@@ -156,6 +156,8 @@ pub(crate) mod tests {
             space: space_label(row.space).into(),
             population: row.population,
             alpha: row.alpha,
+            joints: "module".into(),
+            mutation_rate: 1.0 / 14.0,
             trials: 20,
             seed: 7,
             success_rate,

@@ -382,7 +382,14 @@ mod tests {
     fn table2_rows_load_with_table1_parameters() -> Result<(), Error> {
         let spec = Spec::table2()?;
         for row in &spec.rows {
-            let (_, params) = row.problem()?;
+            let (problem, params) = row.problem()?;
+            // The paper's reading: q by chain position, its mutation rates.
+            assert_eq!(problem.joints, crate::config::JointsName::Position);
+            let rate = match row.space {
+                SpaceName::Order => 1.0 / 14.0,
+                SpaceName::Axes => 1.0 / 13.0,
+            };
+            assert_eq!(problem.space.mutation_rate(), rate, "{}", row.label());
             assert_eq!(params.population, row.population);
             assert_eq!(params.selection.proposals, row.alpha);
             // The shipped configs follow Table I, whatever μ + λ.
