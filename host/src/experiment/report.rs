@@ -228,7 +228,16 @@ pub fn markdown(report: &Report) -> String {
             );
         }
     }
-    let mut configs: Vec<&str> = report.rows.iter().map(|r| r.row.config.as_str()).collect();
+    let mut configs: Vec<String> = report
+        .rows
+        .iter()
+        .map(|r| {
+            format!(
+                "{} (joints = \"{}\", mutation rate {:.4})",
+                r.row.config, r.summary.joints, r.summary.mutation_rate
+            )
+        })
+        .collect();
     configs.dedup();
     let _ = writeln!(out, "\nProblem files: {}.", configs.join(", "));
 
@@ -400,6 +409,10 @@ mod tests {
         assert!(text.contains("FAIL: every success rate is within 15 percentage points"));
         assert!(text.contains("PASS: at the same α"));
         assert!(text.contains("Every configuration uses the Table I parameters."));
+        assert!(
+            text.contains("(joints = \"module\", mutation rate 0.0714)"),
+            "{text}"
+        );
         assert!(text.contains("[fig3a.svg](fig3a.svg)"));
         Ok(())
     }
