@@ -353,7 +353,7 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
             State::Finished(reason) => Action::Finished(self.outcome_with(*reason)),
             State::Moving(pending) => Action::MoveTo(pending.target()),
             State::Ready => {
-                if let Some(exact) = &self.exact {
+                if let Some(exact) = &mut self.exact {
                     let test = exact.select(
                         &self.space,
                         &self.robot,
@@ -362,9 +362,8 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
                         self.params.selection.step_size,
                         &mut self.rng,
                     );
-                    let target = test.target;
                     self.state = State::Moving(Pending::Exact(test));
-                    return Action::MoveTo(target);
+                    return Action::MoveTo(test.target);
                 }
                 let selection = select_test(
                     &self.robot,

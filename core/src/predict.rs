@@ -182,7 +182,11 @@ impl ArmStack {
                 .copied()
                 .unwrap_or(Pose::identity());
             if let Some(module) = robot.module(usize::from(slot.module)) {
-                frame *= motions.motion(usize::from(slot.module), slot.axis);
+                let first = robot
+                    .arms()
+                    .get(usize::from(arm))
+                    .map_or(0, |a| a.positions().start);
+                frame *= motions.motion(robot.joint_index(first + position, slot), slot.axis);
                 // Positions more than `skip` back: the pairs `collides` tests.
                 let far = if position > skip {
                     self.start(position - skip)
@@ -658,7 +662,11 @@ mod tests {
     fn order_space_verdicts_are_those_of_model_collides() {
         let robot = testing::baxter_like();
         let world = testing::baxter_like_world();
-        let space = OrderSpace::new(&robot).unwrap();
+        // Families as diverse as the coverage premises were set for.
+        let space = OrderSpace::new(&robot)
+            .unwrap()
+            .with_mutation_rate(1.0 / 7.0)
+            .unwrap();
         let start = testing::baxter_like_start();
         let open = World::new(&[]).unwrap();
         for seed in 0..4 {

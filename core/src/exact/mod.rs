@@ -144,13 +144,12 @@ const DROPPED: u8 = u8::MAX;
 
 /// The chosen test: where to move, which arm moves, and the reach of the
 /// still arms' likely candidates.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ExactTest {
     pub target: JointVector,
     pub arm: u8,
     /// Expected information about the moving arm, in nats.
     pub gain: f32,
-    still: Option<Still>,
 }
 
 /// The likely candidates of the still arms, posed where they are held: the
@@ -204,6 +203,8 @@ pub struct Exact<const E: usize> {
     /// Tests in a row for which no proposed motion could tell any two
     /// relevant candidates apart.
     uninformative: u32,
+    /// The still arms as the test chosen last judged them.
+    still: Option<Still>,
 }
 
 fn entropy(p: f32) -> f32 {
@@ -275,6 +276,7 @@ impl<const E: usize> Exact<E> {
             margin: margin.max(1),
             contact_margin,
             uninformative: 0,
+            still: None,
         })
     }
 
@@ -505,7 +507,7 @@ impl<const E: usize> Exact<E> {
     /// Chooses the next test from `q0`; `step` is the joint-space length
     /// of a motion.
     pub fn select<S: ModelSpace>(
-        &self,
+        &mut self,
         space: &S,
         robot: &Robot,
         world: &World,
@@ -526,8 +528,8 @@ impl<const E: usize> Exact<E> {
             target: *q0,
             arm: open.first().copied().unwrap_or(0) as u8,
             gain: -1.0,
-            still: None,
         };
+        let mut best_still = None;
         let mut sample = heapless::Vec::new();
         let mut slices: heapless::Vec<Slice, MAX_SAMPLE> = heapless::Vec::new();
         let mut verdicts = [Verdict::Free; MAX_SAMPLE];
@@ -593,12 +595,13 @@ impl<const E: usize> Exact<E> {
                         target,
                         arm: arm as u8,
                         gain,
-                        still: still.clone(),
                     };
+                    best_still.clone_from(&still);
                 }
             }
         }
         best.gain = best.gain.max(0.0);
+        self.still = best_still;
         best
     }
 
@@ -651,7 +654,7 @@ impl<const E: usize> Exact<E> {
                 q0,
                 &test.target,
                 self.params.check_spacing,
-                test.still.as_ref(),
+                self.still.as_ref(),
                 verdicts,
             );
             for (&index, verdict) in chunk.iter().zip(verdicts.iter()) {
