@@ -3,7 +3,7 @@
 
 use crate::config::Problem;
 use crate::space::AnySpace;
-use bodyschema_core::identify::{Action, Identifier, Outcome, Params};
+use bodyschema_core::identify::{Action, Identifier, Outcome, Params, StopReason};
 use bodyschema_core::kinematics::Model;
 use bodyschema_core::plant::{Plant, draw_truth};
 use bodyschema_core::space::ModelSpace;
@@ -292,6 +292,14 @@ pub struct Summary {
     pub test_length_per_test: f64,
     pub collision_rate: f64,
     pub iterations: Stat,
+    /// The strategy that ran (`paper` where `exact` does not fit).
+    pub strategy: String,
+    /// Median and largest tests performed.
+    pub tests_median: f64,
+    pub tests_max: u32,
+    /// Trials that ended as indistinguishable (exact strategy, confident
+    /// rule).
+    pub indistinguishable: usize,
     /// Trials in which the confident rule fired, and how often on the truth.
     pub confident_fired: usize,
     pub confident_agreed: usize,
@@ -335,7 +343,25 @@ impl Summary {
                 sum as f64 / trials.max(1) as f64
             })
             .collect();
+        let mut sorted_tests: Vec<u32> = results.iter().map(|r| r.outcome.tests).collect();
+        sorted_tests.sort_unstable();
+        let n = sorted_tests.len();
+        let at = |i: usize| sorted_tests.get(i).map_or(f64::NAN, |&t| f64::from(t));
+        let tests_median = if n % 2 == 1 {
+            at(n / 2)
+        } else {
+            (at((n / 2).saturating_sub(1)) + at(n / 2)) / 2.0
+        };
         Summary {
+            strategy: results
+                .first()
+                .map_or(String::new(), |r| format!("{:?}", r.outcome.strategy).to_lowercase()),
+            tests_median,
+            tests_max: sorted_tests.last().copied().unwrap_or(0),
+            indistinguishable: results
+                .iter()
+                .filter(|r| r.outcome.reason == StopReason::Indistinguishable)
+                .count(),
             config: problem.name(),
             space: format!("{:?}", problem.space_name).to_lowercase(),
             population: params.population,
@@ -373,6 +399,10 @@ impl Summary {
     pub fn to_json(&self) -> serde_json::Value {
         serde_json::json!({
             "config": self.config,
+            "strategy": self.strategy,
+            "tests_median": self.tests_median,
+            "tests_max": self.tests_max,
+            "indistinguishable": self.indistinguishable,
             "space": self.space,
             "population": self.population,
             "alpha": self.alpha,

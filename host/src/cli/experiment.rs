@@ -1,5 +1,5 @@
 use super::{CliError, progress_bar, thread_pool};
-use crate::config::SpaceName;
+use crate::config::{SpaceName, StrategyName};
 use crate::experiment::{Machine, Report, RowSpec, Spec, report, run_row};
 use clap::Subcommand;
 use std::path::PathBuf;
@@ -39,6 +39,10 @@ struct RunArgs {
     /// Run only the configurations of one space.
     #[arg(long, value_enum)]
     space: Option<SpaceArg>,
+    /// Strategy of every configuration [default: each problem file's; the
+    /// shipped table2 files name `paper`].
+    #[arg(long, value_enum)]
+    strategy: Option<StrategyName>,
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -62,7 +66,12 @@ fn table(args: RunArgs) -> Result<(), CliError> {
         };
         spec.rows.retain(|r| r.space == space);
     }
-    let trials = args.trials.unwrap_or(spec.table1.trials);
+    if let Some(strategy) = args.strategy {
+        for row in &mut spec.rows {
+            row.strategy = Some(strategy);
+        }
+    }
+        let trials = args.trials.unwrap_or(spec.table1.trials);
     if trials == 0 {
         return Err("--trials: expected at least 1".into());
     }

@@ -3,7 +3,7 @@
 use super::{CliError, progress_bar};
 use crate::bus::SocketCan;
 use crate::bus::timing::SpeedFactor;
-use crate::config::{Problem, SpaceName};
+use crate::config::{Problem, SpaceName, StrategyName};
 use crate::log::CandumpWriter;
 use crate::robot::identify::describe_model;
 use crate::robot::{BusOverrides, FrameLog, IdentifyOptions, IdentifyReport, Progress, identify};
@@ -29,6 +29,9 @@ pub struct Args {
     /// Seed of the identifier [default: the config's simulation.seed].
     #[arg(long)]
     seed: Option<u64>,
+    /// Identification strategy [default: the config's algorithm.strategy].
+    #[arg(long, value_enum)]
+    strategy: Option<StrategyName>,
     /// Speed factor of the modules' clocks (1 for real hardware; the same
     /// as bodyschema-sim's --speed).
     #[arg(long, default_value = "1")]
@@ -48,7 +51,10 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
-    let problem = Problem::load(&args.config)?;
+    let mut problem = Problem::load(&args.config)?;
+    if let Some(strategy) = args.strategy {
+        problem.algorithm.strategy = strategy;
+    }
     let bus = SocketCan::open(&args.iface)?;
     let interrupt = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&interrupt);

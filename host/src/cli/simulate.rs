@@ -83,10 +83,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
     );
 
     println!(
-        "{}: {} space, M = {}, μ+λ = {}, α = {}, {} trials, seed {}",
+        "{}: {} space, M = {}, strategy {}, μ+λ = {}, α = {}, {} trials, seed {}",
         summary.config,
         summary.space,
         summary.model_space_size,
+        summary.strategy,
         summary.population,
         summary.alpha,
         trials,
@@ -114,7 +115,11 @@ pub fn run(args: Args) -> Result<(), CliError> {
         summary.confident_agreed,
         summary.confident_fired - summary.confident_agreed
     );
-    println!("wall time {:.1} s", summary.wall_s);
+    println!(
+        "tests: median {:.0}, largest {}; ended indistinguishable (exact strategy): {}",
+        summary.tests_median, summary.tests_max, summary.indistinguishable
+    );
+        println!("wall time {:.1} s", summary.wall_s);
     if let Some(path) = &args.json {
         std::fs::write(
             path,

@@ -14,7 +14,7 @@
 pub mod checks;
 pub mod report;
 
-use crate::config::{Problem, SpaceName};
+use crate::config::{Problem, SpaceName, StrategyName};
 use crate::simulate::{self, Summary, TrialResult};
 use bodyschema_core::identify::{Params, StopRule};
 use serde::Deserialize;
@@ -91,6 +91,9 @@ pub struct RowSpec {
     pub population: usize,
     /// α.
     pub alpha: usize,
+    /// The strategy to run instead of the problem file's.
+    #[serde(default)]
+    pub strategy: Option<StrategyName>,
     pub paper: PaperRow,
 }
 
@@ -203,6 +206,9 @@ impl RowSpec {
         }
         problem.algorithm.population = self.population;
         problem.algorithm.alpha = self.alpha;
+        if let Some(strategy) = self.strategy {
+            problem.algorithm.strategy = strategy;
+        }
         let params = problem.params(StopRule::Truth).map_err(|(key, message)| {
             format!(
                 "{} (row {}): key `{key}`: {message}",
