@@ -353,9 +353,9 @@ impl Summary {
             (at((n / 2).saturating_sub(1)) + at(n / 2)) / 2.0
         };
         Summary {
-            strategy: results
-                .first()
-                .map_or(String::new(), |r| format!("{:?}", r.outcome.strategy).to_lowercase()),
+            strategy: results.first().map_or(String::new(), |r| {
+                format!("{:?}", r.outcome.strategy).to_lowercase()
+            }),
             tests_median,
             tests_max: sorted_tests.last().copied().unwrap_or(0),
             indistinguishable: results

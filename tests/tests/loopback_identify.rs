@@ -9,6 +9,7 @@
 
 use bodyschema::config::Problem;
 use bodyschema::robot::IdentifyReport;
+use bodyschema_core::identify::Strategy;
 use bodyschema_core::kinematics::Model;
 use bodyschema_core::space::ModelSpace;
 use bodyschema_tests::{options, problem, run_loopback, seeded_truth, sim_options};
@@ -63,49 +64,29 @@ fn the_same_seed_gives_the_same_run() {
     assert_eq!(a.test_length, b.test_length);
 }
 
-/// Baxter's axes (14 modules, 2 arms) over the bus in a few seconds. With
-/// seed 9 the confident stop rule fires, on the truth, after 350 tests (with
-/// the algorithm and configs of commit 8ec084b); if tuning changes that,
-/// re-pick the seed with `scan_seeds`.
-#[test]
-fn baxter_axes_is_identified_over_the_loopback_bus() {
-    let problem = problem("baxter-axes.toml");
-    let (truth, report) = identify_seeded(&problem, 9);
+/// Baxter (14 modules, 2 arms) with the default strategy and the confident
+/// stop rule, as a real robot runs: seed 1 for both problems (the first
+/// seed, not one chosen because it passes).
+fn baxter_is_identified_over_the_loopback_bus(name: &str) {
+    let problem = problem(name);
+    let (truth, report) = identify_seeded(&problem, 1);
     assert_eq!(report.discovery.heartbeats.len(), 14);
+    assert_eq!(report.outcome.strategy, Strategy::Exact);
+    assert!(report.confident, "{name}: the confident rule did not fire");
     assert_eq!(
         report.model,
         truth,
-        "wrong by {} elements",
+        "{name}: wrong by {} elements",
         problem.space.wrong_elements(&report.model, &truth)
     );
 }
 
-/// `SCAN=baxter-order.toml SEEDS=8 cargo test -p bodyschema-tests --test
-/// loopback_identify scan_seeds -- --ignored --nocapture`: which seeds end
-/// on the truth.
 #[test]
-#[ignore = "a tool for choosing seeds, not a test"]
-fn scan_seeds() {
-    let name = std::env::var("SCAN").unwrap_or_else(|_| "baxter-axes.toml".into());
-    let seeds: u64 = std::env::var("SEEDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(4);
-    let problem = problem(&name);
-    for seed in 1..=seeds {
-        let truth = seeded_truth(&problem, seed);
-        let run = run_loopback(&problem, truth, &sim_options(seed), options());
-        match run.result {
-            Ok(r) => println!(
-                "{name} seed {seed}: {} truth {truth} model {} tests {} collisions {} confident {} wall {:.2} s",
-                if r.model == truth { "ok" } else { "WRONG" },
-                r.model,
-                r.outcome.tests,
-                r.outcome.collisions,
-                r.confident,
-                r.wall.as_secs_f64()
-            ),
-            Err(e) => println!("{name} seed {seed}: error {e}"),
-        }
-    }
+fn baxter_order_is_identified_over_the_loopback_bus() {
+    baxter_is_identified_over_the_loopback_bus("baxter-order.toml");
+}
+
+#[test]
+fn baxter_axes_is_identified_over_the_loopback_bus() {
+    baxter_is_identified_over_the_loopback_bus("baxter-axes.toml");
 }

@@ -7,9 +7,9 @@
     clippy::indexing_slicing
 )]
 
-use bodyschema::config::Problem;
+use bodyschema::config::{Problem, StrategyName};
 use bodyschema::simulate::{Summary, run_trials};
-use bodyschema_core::identify::StopRule;
+use bodyschema_core::identify::{StopReason, StopRule, Strategy};
 
 fn problem(name: &str) -> Problem {
     let path = format!("{}/../configs/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -18,7 +18,8 @@ fn problem(name: &str) -> Problem {
 
 #[test]
 fn arm4_order_is_identified_in_at_least_95_percent_of_50_trials() {
-    let problem = problem("arm4-order.toml");
+    let mut problem = problem("arm4-order.toml");
+    problem.algorithm.strategy = StrategyName::Paper;
     let params = problem
         .params(StopRule::Truth)
         .unwrap_or_else(|(k, m)| panic!("{k}: {m}"));
@@ -53,4 +54,46 @@ fn results_do_not_depend_on_the_thread_count() {
     assert_eq!(one, two);
     // Different trials draw different truths.
     assert!(one.iter().any(|r| r.truth != one[0].truth));
+}
+
+/// The default strategy with the rule a real robot uses: `trials` seeded
+/// trials (seed 1), of which at least `least` must end confident on the
+/// truth and none confident on a wrong model.
+fn confident_on_the_truth(name: &str, trials: usize, least: usize) {
+    let problem = problem(name);
+    let params = problem
+        .params(StopRule::Confident)
+        .unwrap_or_else(|(k, m)| panic!("{k}: {m}"));
+    let results =
+        run_trials(&problem, &params, 1, trials, &|_| {}).unwrap_or_else(|e| panic!("{e}"));
+    let summary = Summary::new(&problem, &params, 1, &results, 0.0);
+    println!("{name}, {trials} trials, seed 1: {}", summary.table_row());
+    assert!(
+        results
+            .iter()
+            .all(|r| r.outcome.strategy == Strategy::Exact)
+    );
+    let on_truth = results
+        .iter()
+        .filter(|r| r.outcome.reason == StopReason::Confident && r.success())
+        .count();
+    assert_eq!(
+        summary.confident_fired, summary.confident_agreed,
+        "fired on a wrong model"
+    );
+    assert!(
+        on_truth >= least,
+        "confident on the truth in {on_truth} of {trials}"
+    );
+}
+
+#[test]
+fn arm4_order_exact_is_confident_on_the_truth_in_49_of_50_trials() {
+    confident_on_the_truth("arm4-order.toml", 50, 49);
+}
+
+/// Six modules on one arm, one of them prismatic (a telescoping boom).
+#[test]
+fn gantry6_axes_exact_is_confident_on_the_truth_in_9_of_10_trials() {
+    confident_on_the_truth("gantry6-axes.toml", 10, 9);
 }

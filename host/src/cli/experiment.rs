@@ -71,7 +71,7 @@ fn table(args: RunArgs) -> Result<(), CliError> {
             row.strategy = Some(strategy);
         }
     }
-        let trials = args.trials.unwrap_or(spec.table1.trials);
+    let trials = args.trials.unwrap_or(spec.table1.trials);
     if trials == 0 {
         return Err("--trials: expected at least 1".into());
     }

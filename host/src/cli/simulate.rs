@@ -119,7 +119,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         "tests: median {:.0}, largest {}; ended indistinguishable (exact strategy): {}",
         summary.tests_median, summary.tests_max, summary.indistinguishable
     );
-        println!("wall time {:.1} s", summary.wall_s);
+    println!("wall time {:.1} s", summary.wall_s);
     if let Some(path) = &args.json {
         std::fs::write(
             path,
