@@ -94,7 +94,7 @@ impl ExactParams {
         flip_probability: 0.02,
         confidence: 0.999,
         check_spacing: 0.05,
-        patience: 50,
+        patience: 250,
     };
 
     /// The name of the first parameter out of range.

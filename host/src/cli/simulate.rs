@@ -27,9 +27,10 @@ pub struct Args {
     strategy: Option<StrategyName>,
     /// Which rule ends a trial: `truth` (the paper's: the fittest model
     /// equals the hidden truth) or `confident` (the rule a real robot uses;
-    /// success is then judged against the truth afterwards).
-    #[arg(long, value_enum, default_value_t = StopRuleArg::Truth)]
-    stop_rule: StopRuleArg,
+    /// success is then judged against the truth afterwards) [default:
+    /// confident for the exact strategy, truth for the paper's].
+    #[arg(long, value_enum)]
+    stop_rule: Option<StopRuleArg>,
     /// Worker threads (0 = one per core).
     #[arg(long, default_value_t = 0)]
     threads: usize,
@@ -56,9 +57,9 @@ pub fn run(args: Args) -> Result<(), CliError> {
         problem.algorithm.strategy = strategy;
     }
     let params = problem
-        .params(match args.stop_rule {
-            StopRuleArg::Truth => StopRule::Truth,
-            StopRuleArg::Confident => StopRule::Confident,
+        .params(match (args.stop_rule, problem.algorithm.strategy) {
+            (Some(StopRuleArg::Truth), _) | (None, StrategyName::Paper) => StopRule::Truth,
+            (Some(StopRuleArg::Confident), _) | (None, StrategyName::Exact) => StopRule::Confident,
         })
         .map_err(|(key, message)| {
             format!(
