@@ -16,9 +16,9 @@ use std::fmt;
 pub const POPULATION_CAPACITY: usize = 256;
 /// Most models one run may examine.
 pub const BANK_CAPACITY: usize = 16384;
-/// Most candidates the exact strategy scores, over all arms: two arms of 8
-/// modules' orders, or 10 unknown axes on each of two arms. Larger spaces
-/// fall back to the paper's strategy.
+/// Most candidates the exact strategy scores, over all arms: the orders of
+/// two arms of 8 modules (2 × 8!), or up to 3^10 axes choices in all.
+/// Larger spaces fall back to the paper's strategy.
 pub const EXACT_CAPACITY: usize = 2 * 40_320;
 
 /// The identifier every host driver runs.

@@ -27,14 +27,17 @@
 //! shrunk by the arm's contact margin: half its reach times the larger of
 //! the encoders' combined accuracy and half the check spacing (1.7 cm on
 //! Baxter). Between the two, a candidate is uncertain: a test the truth
-//! would only graze never counts against it.
+//! would only graze never counts against it. When few candidates are
+//! left, half the proposals aim at configurations where they disagree;
+//! after `patience` tests in a row with no informative motion, the
+//! candidates left are [`Exact::stuck`]: indistinguishable by contact.
 //!
 //! Memory: one byte per candidate of every arm (`E` in all: 10,080 for
 //! the Baxter order problem, 2,916 for its axes) plus the fixed fields;
 //! [`Exact::observe`] and [`Exact::select`] keep [`MAX_SAMPLE`] arm slices
 //! (about 10 KB) on the stack.
 //!
-//! Not here: the schedule of iterations and the stop rules
+//! Not here: the schedule of iterations and when a run stops
 //! ([`crate::identify`]).
 
 use crate::capacity::{MAX_ARMS, MAX_MODULES};
@@ -307,8 +310,8 @@ impl<const E: usize> Exact<E> {
         self.weights.get(usize::from(level)).copied().unwrap_or(0.0)
     }
 
-    /// Levels (mismatches behind the best) of the live candidates of arm
-    /// `arm`, by candidate index.
+    /// Levels (mismatches behind the best) of the live candidates of one
+    /// arm, by candidate index.
     fn levels(&self, factor: &Factor) -> impl Iterator<Item = (usize, u8)> + '_ {
         let scores = self
             .scores
