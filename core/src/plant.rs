@@ -8,6 +8,16 @@
 //! on their encoders, so after a free move the encoder reads the command and
 //! the true position is off by an error drawn from the sensor PDF.
 //!
+//! The collision sensor may be wrong ([`SensorNoise`]): on a free move it
+//! may fire anyway (a false contact, at a uniformly drawn point of the
+//! path, where the arm stops and goes back as after a real one), and on a
+//! move that touches it may stay silent (a missed contact: the obstacle
+//! stops the arm, which goes back to its start, but the verdict reads
+//! free). Either way only the verdict is wrong: the reading is where the
+//! arm really is. The errors come from a stream of their own, drawn on
+//! every move, so the encoder errors and the moves of a seeded run do not
+//! depend on the rates.
+//!
 //! Not here: timing, velocities, the bus. The module simulator adds those.
 
 use crate::collision::model_collides;
@@ -25,6 +35,8 @@ pub enum PlantError {
     StartOutsideLimits,
     /// The increment is not a positive finite number.
     BadIncrement,
+    /// A sensor error rate is not a probability.
+    BadNoiseRate,
 }
 
 impl core::fmt::Display for PlantError {
@@ -35,14 +47,56 @@ impl core::fmt::Display for PlantError {
             }
             PlantError::StartOutsideLimits => "the start configuration is outside the joint limits",
             PlantError::BadIncrement => "the plant increment must be a positive number",
+            PlantError::BadNoiseRate => "a sensor error rate must be a number from 0 to 1",
         })
+    }
+}
+
+/// How often the collision sensor is wrong: the probability that a free
+/// move reports a contact (`false_contact`) and that a move that touches
+/// reports none (`missed_contact`), each move drawn independently.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SensorNoise {
+    false_contact: f32,
+    missed_contact: f32,
+}
+
+impl SensorNoise {
+    /// A perfect sensor.
+    pub const NONE: SensorNoise = SensorNoise {
+        false_contact: 0.0,
+        missed_contact: 0.0,
+    };
+
+    /// Errors: a rate that is not in `0..=1`.
+    pub fn new(false_contact: f32, missed_contact: f32) -> Result<SensorNoise, PlantError> {
+        let probability = |p: f32| (0.0..=1.0).contains(&p);
+        if probability(false_contact) && probability(missed_contact) {
+            Ok(SensorNoise {
+                false_contact,
+                missed_contact,
+            })
+        } else {
+            Err(PlantError::BadNoiseRate)
+        }
+    }
+
+    pub fn false_contact(&self) -> f32 {
+        self.false_contact
+    }
+
+    pub fn missed_contact(&self) -> f32 {
+        self.missed_contact
     }
 }
 
 /// What one move did.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MoveResult {
+    /// What the collision sensor reported.
     pub collided: bool,
+    /// Whether that report is wrong (a false or a missed contact).
+    pub sensor_error: bool,
     /// The encoder reading once the robot has stopped.
     pub reading: JointVector,
     /// Joint-space distance travelled, there and back after a contact.
@@ -59,8 +113,13 @@ pub struct Plant {
     increment: f32,
     sensor: SensorPdf,
     rng: Xoshiro256PlusPlus,
+    noise: SensorNoise,
+    noise_rng: Xoshiro256PlusPlus,
     scratch: PosedRobot,
 }
+
+/// Mixed into the seed of the sensor-error stream.
+const NOISE_STREAM: u64 = 0x6e01_5e5e_75a1_f11d;
 
 impl Plant {
     /// A robot at rest whose encoders read `start` (taken as exact there).
@@ -88,12 +147,24 @@ impl Plant {
             increment,
             sensor,
             rng: Xoshiro256PlusPlus::seed_from_u64(seed),
+            noise: SensorNoise::NONE,
+            noise_rng: Xoshiro256PlusPlus::seed_from_u64(seed ^ NOISE_STREAM),
             scratch: PosedRobot::default(),
         };
         if plant.in_contact(&start) {
             return Err(PlantError::StartInCollision);
         }
         Ok(plant)
+    }
+
+    /// The same robot with a collision sensor that errs at these rates.
+    pub fn with_noise(mut self, noise: SensorNoise) -> Plant {
+        self.noise = noise;
+        self
+    }
+
+    pub fn noise(&self) -> SensorNoise {
+        self.noise
     }
 
     /// Whether the true robot at true joint positions `q` touches anything.
@@ -129,26 +200,42 @@ impl Plant {
             .map(|(a, b)| libm::fabsf(a - b))
             .fold(0.0f32, f32::max);
         let steps = libm::ceilf(largest_step / self.increment).max(1.0) as u32;
-        for k in 1..=steps {
-            let fraction = k as f32 / steps as f32;
-            if self.in_contact(&start.lerp(&true_target, fraction)) {
-                // Stop, then servo back to the start reading: there and back
-                // over `fraction` of the commanded move, measured like a free
-                // move (reading to command).
-                return MoveResult {
-                    collided: true,
-                    reading: self.reading,
-                    travelled: 2.0 * fraction * self.reading.distance(&command),
-                };
+        // Drawn on every move, whatever the rates.
+        let error_draw = crate::random::unit(&mut self.noise_rng);
+        let false_at = 1.0 - crate::random::unit(&mut self.noise_rng);
+        let contact = (1..=steps)
+            .map(|k| k as f32 / steps as f32)
+            .find(|&fraction| self.in_contact(&start.lerp(&true_target, fraction)));
+        // Stopped at `fraction` of the move, then servoed back to the start
+        // reading: there and back over `fraction` of the commanded move,
+        // measured like a free move (reading to command).
+        let back = |plant: &Plant, fraction: f32, collided: bool| MoveResult {
+            collided,
+            sensor_error: false,
+            reading: plant.reading,
+            travelled: 2.0 * fraction * plant.reading.distance(&command),
+        };
+        match contact {
+            Some(fraction) if error_draw < self.noise.missed_contact => MoveResult {
+                sensor_error: true,
+                ..back(self, fraction, false)
+            },
+            Some(fraction) => back(self, fraction, true),
+            None if error_draw < self.noise.false_contact => MoveResult {
+                sensor_error: true,
+                ..back(self, false_at, true)
+            },
+            None => {
+                let travelled = self.reading.distance(&command);
+                self.position = true_target;
+                self.reading = command;
+                MoveResult {
+                    collided: false,
+                    sensor_error: false,
+                    reading: command,
+                    travelled,
+                }
             }
-        }
-        let travelled = self.reading.distance(&command);
-        self.position = true_target;
-        self.reading = command;
-        MoveResult {
-            collided: false,
-            reading: command,
-            travelled,
         }
     }
 
@@ -332,6 +419,95 @@ mod tests {
             );
         }
         assert!(offsets > 5, "premise: readings off the true position");
+    }
+
+    /// Alternating free moves (between -1.0 and -0.5, far from the ball)
+    /// and moves into the ball, on a plant with these rates: how many of
+    /// each kind the sensor got wrong, out of `moves` each.
+    fn sensor_errors(noise: SensorNoise, seed: u64, moves: usize) -> (usize, usize) {
+        let mut plant = plant(0.01, -1.0, seed).with_noise(noise);
+        let (mut false_contacts, mut missed) = (0, 0);
+        for _ in 0..moves {
+            let start = *plant.reading();
+            let position = *plant.position();
+            let free = plant.execute(&q(&[-1.5 - start.get(0)]));
+            assert_eq!(free.sensor_error, free.collided, "a free move");
+            if free.collided {
+                false_contacts += 1;
+                assert_eq!(free.reading, start, "back at the start");
+                assert_eq!(plant.position(), &position);
+                assert!(free.travelled > 0.0 && free.travelled <= 2.0 * 0.5 + 1e-4);
+            }
+            let start = *plant.reading();
+            let position = *plant.position();
+            let touching = plant.execute(&q(&[1.5]));
+            assert_eq!(touching.sensor_error, !touching.collided, "a touching move");
+            missed += usize::from(touching.sensor_error);
+            // Touching or not as far as the sensor tells, the obstacle
+            // stopped the arm and it went back.
+            assert_eq!(touching.reading, start);
+            assert_eq!(plant.position(), &position);
+        }
+        (false_contacts, missed)
+    }
+
+    #[test]
+    fn a_perfect_sensor_is_never_wrong() {
+        assert_eq!(SensorNoise::default(), SensorNoise::NONE);
+        for seed in 0..5 {
+            assert_eq!(sensor_errors(SensorNoise::NONE, seed, 200), (0, 0));
+        }
+        let always = SensorNoise::new(1.0, 1.0).unwrap();
+        assert_eq!(sensor_errors(always, 3, 200), (200, 200));
+    }
+
+    #[test]
+    fn sensor_errors_come_at_their_rates() {
+        // 2,000 moves of each kind: the standard deviation of a count at
+        // rate p is sqrt(2000 p (1 - p)); the margin is 5 of them.
+        let moves = 2000;
+        for (false_rate, missed_rate) in [(0.1f32, 0.0f32), (0.0, 0.05), (0.02, 0.3)] {
+            let noise = SensorNoise::new(false_rate, missed_rate).unwrap();
+            let (false_contacts, missed) = sensor_errors(noise, 11, moves);
+            for (count, rate) in [(false_contacts, false_rate), (missed, missed_rate)] {
+                let expected = moves as f64 * f64::from(rate);
+                let margin = 5.0 * (expected * (1.0 - f64::from(rate))).sqrt();
+                assert!(
+                    (count as f64 - expected).abs() <= margin,
+                    "{count} errors at rate {rate} in {moves} moves"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn sensor_errors_are_seeded_and_leave_the_encoder_errors_alone() {
+        let noise = SensorNoise::new(0.2, 0.2).unwrap();
+        let run = |noise: SensorNoise, seed: u64| {
+            let mut plant = plant(0.05, 0.0, seed).with_noise(noise);
+            (0..100)
+                .map(|k| plant.execute(&q(&[if k % 3 == 0 { 1.5 } else { -0.1 * k as f32 }])))
+                .collect::<std::vec::Vec<_>>()
+        };
+        assert_eq!(run(noise, 4), run(noise, 4), "reproducible");
+        assert_ne!(run(noise, 4), run(noise, 5));
+        // Every move the sensor got right is the very move of a perfect
+        // sensor until the first error; the free moves' end positions
+        // come from the same encoder stream.
+        let (noisy, clean) = (run(noise, 4), run(SensorNoise::NONE, 4));
+        let first_error = noisy.iter().position(|m| m.sensor_error).unwrap();
+        assert!(first_error > 0, "premise: a correct move before an error");
+        assert_eq!(noisy[..first_error], clean[..first_error]);
+    }
+
+    #[test]
+    fn noise_rates_must_be_probabilities() {
+        for bad in [-0.1, 1.01, f32::NAN, f32::INFINITY] {
+            assert_eq!(SensorNoise::new(bad, 0.0), Err(PlantError::BadNoiseRate));
+            assert_eq!(SensorNoise::new(0.0, bad), Err(PlantError::BadNoiseRate));
+        }
+        let noise = SensorNoise::new(0.0, 1.0).unwrap();
+        assert_eq!((noise.false_contact(), noise.missed_contact()), (0.0, 1.0));
     }
 
     #[test]

@@ -132,6 +132,8 @@ pub fn parse_truth(problem: &Problem, spec: &str) -> Result<Model, String> {
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
+    use bodyschema_core::plant::SensorNoise;
+    use bodyschema_core::wire::{self, Message};
 
     fn load(name: &str) -> Problem {
         Problem::load(&format!("embedded:{name}")).unwrap()
@@ -207,5 +209,142 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// One control period: a setpoint to every node (speed 1 rad/s, in
+    /// wire units), the state replies in node order.
+    fn period(sim: &mut Simulator, targets: &[i32], sequence: u16) -> Vec<wire::State> {
+        let mut out = Vec::new();
+        for (node, &position) in sim.nodes().to_vec().iter().zip(targets) {
+            let setpoint = wire::Setpoint {
+                node: node.config.node,
+                position,
+                speed_limit: 1000,
+                sequence,
+            };
+            let frame = Message::Setpoint(setpoint).encode::<Frame>().unwrap();
+            sim.handle_frame(Instant::now(), &frame, &mut out);
+        }
+        out.iter()
+            .filter_map(|f| match Message::decode(f) {
+                Ok(Message::State(state)) => Some(state),
+                _ => None,
+            })
+            .collect()
+    }
+
+    fn booted(problem: &Problem, noise: SensorNoise, seed: u64) -> Simulator {
+        let truth = bodyschema::simulate::trial_truth(problem, seed).unwrap();
+        let options = SimOptions {
+            noise,
+            seed,
+            ..SimOptions::default()
+        };
+        let mut sim = Simulator::new(problem, truth, &options, Instant::now()).unwrap();
+        sim.poll(Instant::now(), &mut Vec::new());
+        sim
+    }
+
+    fn readings(sim: &Simulator) -> Vec<i32> {
+        sim.nodes().iter().map(|n| n.reading_micro()).collect()
+    }
+
+    /// Moves every joint by `step` per period towards `goal` for at most
+    /// `periods` periods, stopping at the first reply with a flag or a
+    /// fault; returns that reply's sequence number, if any.
+    fn push(sim: &mut Simulator, goal: &[i32], periods: u16, sequence: &mut u16) -> Option<u16> {
+        for _ in 0..periods {
+            *sequence += 1;
+            let step = 10_000;
+            let targets: Vec<i32> = readings(sim)
+                .iter()
+                .zip(goal)
+                .map(|(&r, &g)| r + (g - r).clamp(-step, step))
+                .collect();
+            let replies = period(sim, &targets, *sequence);
+            assert_eq!(replies.len(), targets.len(), "one reply per setpoint");
+            if replies.iter().any(|r| r.collision || !r.faults.is_empty()) {
+                return Some(*sequence);
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn a_false_contact_flags_the_moving_modules_before_they_move() {
+        let problem = load("arm4-order.toml");
+        let always = SensorNoise::new(1.0, 0.0).unwrap();
+        let mut sim = booted(&problem, always, 1);
+        let start = readings(&sim);
+        let mut sequence = 0;
+        for test in 1..=3 {
+            let goal: Vec<i32> = start.iter().map(|r| r - 50_000).collect();
+            assert_eq!(push(&mut sim, &goal, 20, &mut sequence), Some(sequence));
+            assert_eq!(readings(&sim), start, "test {test}: stopped before moving");
+            // A hold where it stands clears the flags: the next move is a
+            // new test.
+            sequence += 1;
+            let replies = period(&mut sim, &start, sequence);
+            assert!(replies.iter().all(|r| !r.collision && r.faults.is_empty()));
+        }
+        assert_eq!((sim.stats().tests, sim.stats().false_contacts), (3, 3));
+    }
+
+    #[test]
+    fn a_missed_contact_stops_the_arm_with_a_following_error() {
+        let problem = load("arm4-order.toml");
+        // Sweeps of every joint toward either limit until one touches.
+        let sweep = |noise: SensorNoise| {
+            let mut sim = booted(&problem, noise, 3);
+            let mut sequence = 0;
+            let start = readings(&sim);
+            for round in 0..40usize {
+                let goal: Vec<i32> = sim
+                    .nodes()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, n)| {
+                        if (round >> i) & 1 == 0 {
+                            n.config.lower
+                        } else {
+                            n.config.upper
+                        }
+                    })
+                    .collect();
+                if push(&mut sim, &goal, 400, &mut sequence).is_some() {
+                    let node = sim
+                        .nodes()
+                        .iter()
+                        .find(|n| !n.faults.is_empty() || n.collision());
+                    return Some((round, node.map(|n| (n.collision(), n.faults))));
+                }
+                assert!(push(&mut sim, &start, 400, &mut sequence).is_none());
+            }
+            None
+        };
+        let (round, touched) = sweep(SensorNoise::NONE).expect("premise: a sweep touches");
+        assert_eq!(touched, Some((true, wire::Faults::NONE)));
+        let never = SensorNoise::new(0.0, 1.0).unwrap();
+        let (silent_round, silent) = sweep(never).unwrap();
+        assert_eq!(silent_round, round, "the same sweep touches");
+        assert_eq!(silent, Some((false, wire::Faults::FOLLOWING_ERROR)));
+    }
+
+    #[test]
+    fn a_repeated_setpoint_is_answered_again_without_moving() {
+        let problem = load("arm4-order.toml");
+        let mut sim = booted(&problem, SensorNoise::NONE, 1);
+        let goal: Vec<i32> = readings(&sim).iter().map(|r| r + 5_000).collect();
+        let first = period(&mut sim, &goal, 7);
+        let moved = readings(&sim);
+        assert_eq!(moved, goal);
+        let again = period(
+            &mut sim,
+            &goal.iter().map(|g| g + 5_000).collect::<Vec<_>>(),
+            7,
+        );
+        assert_eq!(again, first, "the same replies");
+        assert_eq!(readings(&sim), moved, "no motion");
+        assert_eq!(sim.stats().repeats, 4);
     }
 }

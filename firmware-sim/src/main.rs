@@ -5,6 +5,7 @@ use bodyschema::bus::timing::SpeedFactor;
 use bodyschema::bus::{Bus, SocketCan};
 use bodyschema::config::Problem;
 use bodyschema::simulate::{TrialSeeds, trial_truth};
+use bodyschema_core::plant::SensorNoise;
 use bodyschema_sim::{SimOptions, Simulator, parse_truth, run};
 use clap::Parser;
 use std::process::ExitCode;
@@ -39,6 +40,29 @@ struct Args {
     /// Fault injection: NODE:N makes node NODE fall silent after N setpoints.
     #[arg(long, value_name = "NODE:N")]
     mute_after: Option<String>,
+    /// Fault injection: NODE:N makes node NODE restart (power-on state)
+    /// instead of answering its setpoint N + 1.
+    #[arg(long, value_name = "NODE:N")]
+    reboot_after: Option<String>,
+    /// Chance that a test's collision sensor reports a contact on a free
+    /// move, 0 to 1 [default: 0].
+    #[arg(long, value_name = "P")]
+    false_contact_rate: Option<f32>,
+    /// Chance that a test's collision sensor misses a contact, 0 to 1
+    /// [default: 0].
+    #[arg(long, value_name = "P")]
+    missed_contact_rate: Option<f32>,
+}
+
+/// `NODE:N` of `--FLAG`.
+fn node_count(flag: &str, spec: Option<&String>) -> Result<Option<(u8, u64)>, String> {
+    let Some(spec) = spec else {
+        return Ok(None);
+    };
+    spec.split_once(':')
+        .and_then(|(n, k)| Some((n.parse::<u8>().ok()?, k.parse::<u64>().ok()?)))
+        .map(Some)
+        .ok_or_else(|| format!("--{flag} `{spec}`: expected NODE:N"))
 }
 
 fn main() -> ExitCode {
@@ -59,20 +83,23 @@ fn run_main(args: Args) -> Result<(), String> {
         Some(spec) => parse_truth(&problem, spec)?,
         None => trial_truth(&problem, seeds.truth).map_err(|e| e.to_string())?,
     };
-    let mute_after = match &args.mute_after {
-        Some(spec) => {
-            let parsed = spec
-                .split_once(':')
-                .and_then(|(n, k)| Some((n.parse::<u8>().ok()?, k.parse::<u64>().ok()?)));
-            Some(parsed.ok_or_else(|| format!("--mute-after `{spec}`: expected NODE:N"))?)
-        }
-        None => None,
-    };
+    let mute_after = node_count("mute-after", args.mute_after.as_ref())?;
+    let reboot_after = node_count("reboot-after", args.reboot_after.as_ref())?;
+    let false_contact = args.false_contact_rate.unwrap_or(0.0);
+    let missed_contact = args.missed_contact_rate.unwrap_or(0.0);
+    let noise = SensorNoise::new(false_contact, missed_contact).map_err(|_| {
+        format!(
+            "--false-contact-rate {false_contact} / --missed-contact-rate {missed_contact}: \
+             expected numbers from 0 to 1"
+        )
+    })?;
     let options = SimOptions {
         speed: args.speed,
         rate: args.rate,
         seed: seeds.plant,
         mute_after,
+        reboot_after,
+        noise,
     };
     let mut sim = Simulator::new(&problem, truth, &options, Instant::now())?;
     let mut bus = SocketCan::open(&args.iface).map_err(|e| e.to_string())?;

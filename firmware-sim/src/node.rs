@@ -8,7 +8,7 @@
 //! target by at most speed limit × period. The clock only drives the
 //! heartbeat and the watchdog.
 
-use bodyschema_core::wire::{Faults, ModuleKind, NodeId, NodeState};
+use bodyschema_core::wire::{Faults, ModuleKind, NodeId, NodeState, State};
 use std::time::Instant;
 
 /// The encoder's error: a smooth function of the position, bounded by the
@@ -70,6 +70,7 @@ pub struct NodeRecord {
     /// Setpoints whose target lay outside the joint's travel.
     pub out_of_limits: u64,
     pub watchdog_trips: u64,
+    pub reboots: u64,
 }
 
 /// One module's state.
@@ -86,6 +87,8 @@ pub struct Node {
     pub next_heartbeat: Instant,
     /// A muted node receives and moves but sends nothing.
     pub muted: bool,
+    /// The sequence number of the setpoint answered last.
+    pub last_sequence: Option<u16>,
     pub record: NodeRecord,
 }
 
@@ -101,6 +104,7 @@ impl Node {
             watchdog_at: None,
             next_heartbeat: now,
             muted: false,
+            last_sequence: None,
             record: NodeRecord::default(),
         }
     }
@@ -116,6 +120,28 @@ impl Node {
 
     pub fn collision(&self) -> bool {
         self.contact.is_some()
+    }
+
+    /// The state reply to the setpoint numbered `sequence`.
+    pub fn state_reply(&self, sequence: u16) -> State {
+        State {
+            node: self.config.node,
+            position: self.reading_micro(),
+            sequence,
+            faults: self.faults,
+            collision: self.collision(),
+        }
+    }
+
+    /// Power lost and back: the power-on state, where it stands (the
+    /// encoder is absolute), nothing latched, nothing remembered.
+    pub fn reboot(&mut self) {
+        self.record.reboots += 1;
+        self.state = NodeState::Booting;
+        self.faults = Faults::NONE;
+        self.contact = None;
+        self.watchdog_at = None;
+        self.last_sequence = None;
     }
 
     /// Whether this node moves on setpoints in its current state.

@@ -18,6 +18,19 @@
 //! together (rather than one module after the other) makes the path the
 //! true straight line, so the back-off retraces the way in exactly.
 //!
+//! The collision sensor may err ([`SensorNoise`]), once per test: a test
+//! is a run of control periods that move the joints, starting from rest
+//! with no flag raised (a back-off after a contact is not one). A false
+//! contact raises the flag of every moving module in the test's first
+//! period, before it moves. A missed contact leaves the flag down when the
+//! arm touches: the arm still stops there, and every moving module latches
+//! `FOLLOWING_ERROR` (it cannot follow, and detected no contact), which
+//! the host answers with the emergency stop.
+//!
+//! A setpoint with the sequence number of the one a module answered last
+//! is a repeat (a host retrying after a lost frame, a duplicated frame):
+//! the module answers it again with its current state and does not move.
+//!
 //! A batch also ends, incomplete, when a module gets a second setpoint or
 //! one with another sequence number, or [`BATCH_TIMEOUT`] after its first
 //! setpoint: a host that addresses one module alone (or `cansend`) still
@@ -30,10 +43,10 @@ use bodyschema::config::Problem;
 use bodyschema::robot::config::limit_micro;
 use bodyschema::robot::driver::error_kind;
 use bodyschema_core::kinematics::{JointKind, JointVector, Model};
-use bodyschema_core::plant::Plant;
+use bodyschema_core::plant::{Plant, SensorNoise};
 use bodyschema_core::wire::{
     self, FirmwareVersion, Heartbeat, Info, Message, ModuleKind, NodeId, NodeState, Setpoint,
-    State, Target,
+    Target,
 };
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -51,6 +64,11 @@ pub struct SimOptions {
     /// Fault injection: this node falls silent after answering this many
     /// setpoints (it still receives and obeys).
     pub mute_after: Option<(u8, u64)>,
+    /// Fault injection: this node restarts, in its power-on state, after
+    /// answering this many setpoints.
+    pub reboot_after: Option<(u8, u64)>,
+    /// How often the collision sensor errs, per test.
+    pub noise: SensorNoise,
 }
 
 impl Default for SimOptions {
@@ -60,6 +78,8 @@ impl Default for SimOptions {
             rate: None,
             seed: 1,
             mute_after: None,
+            reboot_after: None,
+            noise: SensorNoise::NONE,
         }
     }
 }
@@ -74,6 +94,12 @@ pub struct SimStats {
     /// Valid frames not for any of the nodes (other nodes' setpoints,
     /// module frames).
     pub ignored: u64,
+    /// Setpoints answered again, without motion: repeats of the last one.
+    pub repeats: u64,
+    /// Tests, and those whose contact sensor erred.
+    pub tests: u64,
+    pub false_contacts: u64,
+    pub missed_contacts: u64,
 }
 
 /// A node's state at the end, for reports and tests.
@@ -110,12 +136,22 @@ pub struct Simulator {
     heartbeat_wall: Duration,
     watchdog_wall: Duration,
     mute_after: Option<(u8, u64)>,
+    reboot_after: Option<(u8, u64)>,
+    noise: SensorNoise,
+    noise_rng: Xoshiro256PlusPlus,
+    /// Whether the latest control period moved a joint.
+    moving: bool,
+    /// The current test's contact goes unreported.
+    sensor_silent: bool,
     stats: SimStats,
     /// The setpoints of the current control period, per node.
     batch: Vec<Option<Setpoint>>,
     /// When the current batch got its first setpoint.
     batch_since: Option<Instant>,
 }
+
+/// Mixed into the seed of the sensor-error stream.
+const NOISE_STREAM: u64 = 0x6e01_5e5e_75a1_f11d;
 
 /// Longest a control period waits for the setpoints of all modules.
 pub const BATCH_TIMEOUT: Duration = Duration::from_millis(50);
@@ -217,6 +253,11 @@ impl Simulator {
                 .wall(f64::from(wire::HEARTBEAT_PERIOD_MS) / 1000.0, Floor::Period),
             watchdog_wall: options.speed.wall(bus.watchdog, Floor::Timeout),
             mute_after: options.mute_after,
+            reboot_after: options.reboot_after,
+            noise: options.noise,
+            noise_rng: Xoshiro256PlusPlus::seed_from_u64(options.seed ^ NOISE_STREAM),
+            moving: false,
+            sensor_silent: false,
             stats: SimStats::default(),
         })
     }
@@ -357,6 +398,12 @@ impl Simulator {
         if node.state == NodeState::Booting {
             return;
         }
+        if node.last_sequence == Some(setpoint.sequence) {
+            self.stats.repeats += 1;
+            let state = node.state_reply(setpoint.sequence);
+            self.emit(index, Message::State(state), out);
+            return;
+        }
         let other_period = self
             .batch
             .iter()
@@ -388,6 +435,8 @@ impl Simulator {
         let period = self.period;
         let watchdog_wall = self.watchdog_wall;
         let mute_after = self.mute_after;
+        let reboot_after = self.reboot_after;
+        let mut reboots = Vec::new();
         // Per module: where its reading goes in this period.
         let mut from = Vec::with_capacity(self.nodes.len());
         let mut to = Vec::with_capacity(self.nodes.len());
@@ -405,6 +454,12 @@ impl Simulator {
                 && node.record.setpoints > after
             {
                 node.muted = true;
+            }
+            if let Some((reboot, after)) = reboot_after
+                && reboot == node.config.node.get()
+                && node.record.setpoints == after + 1
+            {
+                reboots.push(node.config.node);
             }
             if !node.follows_setpoints() {
                 to.push(node.reading);
@@ -438,6 +493,7 @@ impl Simulator {
                 reading + step.copysign(target - reading)
             });
         }
+        self.start_test(&from, &mut to);
         let touched = self.move_joints(&from, &to);
         if !touched {
             for (node, target) in self.nodes.iter_mut().zip(&targets) {
@@ -451,17 +507,51 @@ impl Simulator {
             }
         }
         for (index, setpoint) in batch.iter().enumerate() {
-            let (Some(setpoint), Some(node)) = (setpoint, self.nodes.get(index)) else {
+            let (Some(setpoint), Some(node)) = (setpoint, self.nodes.get_mut(index)) else {
                 continue;
             };
-            let state = State {
-                node: node.config.node,
-                position: node.reading_micro(),
-                sequence: setpoint.sequence,
-                faults: node.faults,
-                collision: node.collision(),
-            };
+            if reboots.contains(&node.config.node) {
+                // Power lost before the reply went out.
+                node.reboot();
+                continue;
+            }
+            node.last_sequence = Some(setpoint.sequence);
+            let state = node.state_reply(setpoint.sequence);
             self.emit(index, Message::State(state), out);
+        }
+    }
+
+    /// At the start of a test, draws whether its contact sensor errs; a
+    /// false contact raises the moving modules' flags before they move.
+    fn start_test(&mut self, from: &[f64], to: &mut [f64]) {
+        // A hold at a rounded reading is no motion.
+        let moving = from
+            .iter()
+            .zip(&*to)
+            .any(|(a, b)| (b - a).abs() > 1.0 / wire::POSITION_SCALE);
+        let starts = moving && !self.moving && self.nodes.iter().all(|n| n.contact.is_none());
+        self.moving = moving;
+        if !moving {
+            self.sensor_silent = false;
+        }
+        if !starts {
+            return;
+        }
+        self.stats.tests += 1;
+        let draw = (self.noise_rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+        self.sensor_silent = draw < f64::from(self.noise.missed_contact());
+        if draw < f64::from(self.noise.false_contact()) {
+            self.stats.false_contacts += 1;
+            for ((node, &a), b) in self.nodes.iter_mut().zip(from).zip(to.iter_mut()) {
+                if (*b - a).abs() > 1.0 / wire::POSITION_SCALE {
+                    node.record.contacts += 1;
+                    node.contact = Some(Contact {
+                        direction: (*b - a).signum(),
+                        at: a,
+                    });
+                    *b = a;
+                }
+            }
         }
     }
 
@@ -491,13 +581,22 @@ impl Simulator {
             free = t;
         }
         self.pose_true(from, to, free);
+        let silent = touched && self.sensor_silent;
+        if silent {
+            self.stats.missed_contacts += 1;
+            self.sensor_silent = false;
+        }
         for ((node, &a), &b) in self.nodes.iter_mut().zip(from).zip(to) {
             let direction = (b - a).signum();
             node.reading = a + (b - a) * free;
             if b == a {
                 continue;
             }
-            if touched {
+            if silent {
+                node.faults |= wire::Faults::FOLLOWING_ERROR;
+                node.state = NodeState::Fault;
+                node.watchdog_at = None;
+            } else if touched {
                 node.record.contacts += 1;
                 node.contact = Some(Contact {
                     direction,

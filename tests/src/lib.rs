@@ -52,7 +52,7 @@ pub fn sim_options(seed: u64) -> SimOptions {
         speed: speed(),
         rate: None,
         seed: TrialSeeds::new(seed, 0).plant,
-        mute_after: None,
+        ..SimOptions::default()
     }
 }
 
