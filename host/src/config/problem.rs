@@ -1,0 +1,278 @@
+//! The problem file: which robot, which space, the parameters; and the
+//! loaded [`Problem`].
+
+use super::ConfigError;
+use super::algorithm::{ALGORITHM_KEYS, AlgorithmSection, EXACT_KEYS, ExactSection, SensorPdfName};
+use super::bus::BusSection;
+use super::robot::{RobotSetup, load_robot};
+use super::source::{Source, parse_toml};
+use crate::space::AnySpace;
+use bodyschema_core::evolve::EvolutionParams;
+use bodyschema_core::identify::{Params, StopRule};
+use bodyschema_core::kinematics::JointReading;
+use bodyschema_core::select::{SelectParams, SensorPdf};
+use bodyschema_core::space::{AxesSpace, OrderSpace};
+use serde::Deserialize;
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct ProblemFile {
+    /// The robot-and-world file, relative to this one.
+    robot: String,
+    problem: ProblemSection,
+    algorithm: AlgorithmSection,
+    #[serde(default)]
+    exact: ExactSection,
+    #[serde(default)]
+    simulation: SimulationSection,
+    #[serde(default)]
+    bus: BusSection,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct ProblemSection {
+    space: SpaceName,
+    /// Axes only: chain positions whose axis is known.
+    #[serde(default)]
+    known_axes: Option<Vec<usize>>,
+    /// Which joint value drives a module a model moves; omitted: `module`.
+    #[serde(default)]
+    joints: JointsName,
+}
+
+/// `[problem] joints`: see [`JointReading`].
+#[derive(Deserialize, Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum JointsName {
+    /// The joint value travels with its module (a real robot, commanded per
+    /// module).
+    #[default]
+    Module,
+    /// Joint `i` keeps `q_i` at chain position `i` (the paper's eq. 2).
+    Position,
+}
+
+impl JointsName {
+    /// As written in the config.
+    pub fn label(self) -> &'static str {
+        match self {
+            JointsName::Module => "module",
+            JointsName::Position => "position",
+        }
+    }
+
+    pub fn reading(self) -> JointReading {
+        match self {
+            JointsName::Module => JointReading::Module,
+            JointsName::Position => JointReading::Position,
+        }
+    }
+}
+
+#[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum SpaceName {
+    Order,
+    Axes,
+}
+
+/// How simulated trials are run.
+#[derive(Deserialize, Debug, Clone, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSection {
+    #[serde(default = "default_trials")]
+    pub trials: usize,
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Largest joint change between two contact checks of the true robot.
+    #[serde(default = "default_increment")]
+    pub plant_increment: f32,
+}
+
+fn default_trials() -> usize {
+    100
+}
+fn default_seed() -> u64 {
+    1
+}
+fn default_increment() -> f32 {
+    0.01
+}
+
+impl Default for SimulationSection {
+    fn default() -> Self {
+        SimulationSection {
+            trials: default_trials(),
+            seed: default_seed(),
+            plant_increment: default_increment(),
+        }
+    }
+}
+
+/// Everything a run needs, from one problem file.
+#[derive(Debug, Clone)]
+pub struct Problem {
+    /// The problem file, as given.
+    pub source: String,
+    pub setup: RobotSetup,
+    pub space_name: SpaceName,
+    /// `[problem] joints`; the robot carries it as its [`JointReading`].
+    pub joints: JointsName,
+    pub space: AnySpace,
+    pub algorithm: AlgorithmSection,
+    pub exact: ExactSection,
+    pub simulation: SimulationSection,
+    /// How to reach the modules over CAN.
+    pub bus: BusSection,
+}
+
+impl Problem {
+    /// Loads `spec`: a path, or `embedded:NAME` for a shipped config.
+    pub fn load(spec: &str) -> Result<Problem, ConfigError> {
+        let source = Source::parse(spec);
+        let file: ProblemFile = parse_toml(&source)?;
+        let robot_source = source.sibling(&file.robot);
+        let mut setup = load_robot(&robot_source)?;
+        setup.robot = setup
+            .robot
+            .with_joint_reading(file.problem.joints.reading());
+        let error = |key: &str, message: String| ConfigError {
+            file: source.name(),
+            line: None,
+            key: key.into(),
+            message,
+        };
+        let space = match file.problem.space {
+            SpaceName::Order => {
+                if file.problem.known_axes.is_some() {
+                    return Err(error(
+                        "problem.known_axes",
+                        "only the axes space has known axes".into(),
+                    ));
+                }
+                OrderSpace::new(&setup.robot).map(AnySpace::Order)
+            }
+            SpaceName::Axes => {
+                let known = file.problem.known_axes.clone().unwrap_or_else(|| vec![0]);
+                AxesSpace::new(&setup.robot, &known).map(AnySpace::Axes)
+            }
+        }
+        .map_err(|e| error("problem.space", e.to_string()))?;
+        let space = match file.algorithm.mutation_rate {
+            Some(rate) => space
+                .with_mutation_rate(rate)
+                .map_err(|e| error("algorithm.mutation_rate", format!("{e}, found {rate}")))?,
+            None => space,
+        };
+        let problem = Problem {
+            source: source.name(),
+            setup,
+            space_name: file.problem.space,
+            joints: file.problem.joints,
+            space,
+            algorithm: file.algorithm,
+            exact: file.exact,
+            simulation: file.simulation,
+            bus: file.bus,
+        };
+        problem
+            .params(StopRule::Truth)
+            .map_err(|(key, message)| error(key, message))?;
+        if !(problem.simulation.plant_increment.is_finite()
+            && problem.simulation.plant_increment > 0.0)
+        {
+            return Err(error(
+                "simulation.plant_increment",
+                "expected a positive number".into(),
+            ));
+        }
+        problem
+            .bus
+            .validate(problem.setup.robot.module_count())
+            .map_err(|(key, message)| error(key, message))?;
+        Ok(problem)
+    }
+
+    /// The core parameters, with Table I's derived values for what the file
+    /// omits. On error: the offending key and what was expected.
+    pub fn params(&self, stop_rule: StopRule) -> Result<Params, (&'static str, String)> {
+        let a = &self.algorithm;
+        let per_family = a.children_per_parent + 1;
+        if a.population == 0 || !a.population.is_multiple_of(per_family) {
+            return Err((
+                "algorithm.population",
+                format!(
+                    "expected a positive multiple of {per_family} (1 + children_per_parent), found {}",
+                    a.population
+                ),
+            ));
+        }
+        let gamma = a.gamma.unwrap_or((a.population / 3).max(1));
+        let params = Params {
+            population: a.population,
+            evolution: EvolutionParams {
+                children_per_parent: a.children_per_parent,
+                tournament: a.tournament.unwrap_or(a.population),
+                seed_probability: a.seed_probability,
+                max_redraws: a.max_redraws,
+            },
+            selection: SelectParams {
+                proposals: a.alpha,
+                samples: a.beta,
+                judges: gamma,
+                step_size: a.step_size,
+                sensor: self.sensor_pdf(),
+                path_checks: a.path_checks,
+            },
+            tests_per_iteration: a.tests_per_iteration,
+            max_iterations: a.max_iterations,
+            confirm_tests: a.confirm_tests.unwrap_or(3 * a.tests_per_iteration),
+            stop_rule,
+            strategy: a.strategy.core(),
+            exact: self.exact.params(),
+        };
+        params.exact.check().map_err(|message| {
+            let name = message.split(' ').next().unwrap_or_default();
+            let key = EXACT_KEYS
+                .iter()
+                .find(|key| key.trim_start_matches("exact.") == name)
+                .copied()
+                .unwrap_or("exact");
+            (key, message.to_string())
+        })?;
+        // The core checks the ranges; its messages start with the name.
+        params.check().map_err(|e| {
+            let message = match e {
+                bodyschema_core::identify::Error::Parameter(message) => message,
+                _ => "out of range",
+            };
+            let key = ALGORITHM_KEYS
+                .iter()
+                .find(|key| {
+                    message.starts_with(&format!("{} ", key.trim_start_matches("algorithm.")))
+                })
+                .copied()
+                .unwrap_or("algorithm");
+            (key, message.to_string())
+        })?;
+        Ok(params)
+    }
+
+    pub fn sensor_pdf(&self) -> SensorPdf {
+        match self.algorithm.sensor_pdf {
+            SensorPdfName::Uniform => SensorPdf::Uniform,
+            SensorPdfName::Gaussian => SensorPdf::Gaussian,
+        }
+    }
+
+    /// A short name: the problem file's stem.
+    pub fn name(&self) -> String {
+        let base = self
+            .source
+            .rsplit(['/', ':'])
+            .next()
+            .unwrap_or(&self.source);
+        base.trim_end_matches(".toml").to_string()
+    }
+}
