@@ -5,7 +5,7 @@ use crate::config::Problem;
 use crate::space::AnySpace;
 use bodyschema_core::identify::{Action, Identifier, Outcome, Params, StopReason};
 use bodyschema_core::kinematics::Model;
-use bodyschema_core::plant::{Plant, draw_truth};
+use bodyschema_core::plant::{Plant, PlantError, draw_truth};
 use bodyschema_core::space::ModelSpace;
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -32,7 +32,7 @@ pub enum TrialError {
     /// No true model is free at the start configuration.
     NoFreeTruth,
     Identifier(bodyschema_core::identify::Error),
-    Plant(bodyschema_core::plant::PlantError),
+    Plant(PlantError),
 }
 
 impl fmt::Display for TrialError {
@@ -51,6 +51,27 @@ impl fmt::Display for TrialError {
 }
 
 impl std::error::Error for TrialError {}
+
+/// Collision-sensor error rates that replace a problem file's
+/// (`--false-contact-rate`, `--missed-contact-rate`); `None` keeps the
+/// file's.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct NoiseOverride {
+    pub false_contact_rate: Option<f32>,
+    pub missed_contact_rate: Option<f32>,
+}
+
+impl NoiseOverride {
+    /// Sets the given rates in `problem`.
+    pub fn apply(self, problem: &mut Problem) {
+        if let Some(rate) = self.false_contact_rate {
+            problem.simulation.false_contact_rate = rate;
+        }
+        if let Some(rate) = self.missed_contact_rate {
+            problem.simulation.missed_contact_rate = rate;
+        }
+    }
+}
 
 /// The seeds of one trial, derived from the run's seed and the trial index
 /// (SplitMix64), so that a trial's result does not depend on thread count.
@@ -107,6 +128,8 @@ pub struct TrialResult {
     pub test_length: f64,
     /// h_abs of the fittest model at the end of each iteration.
     pub fittest_wrong_by_iteration: Vec<usize>,
+    /// Tests whose contact flag the simulated sensor got wrong.
+    pub sensor_errors: u32,
 }
 
 impl TrialResult {
@@ -148,7 +171,12 @@ impl Trial {
             problem.sensor_pdf(),
             seeds.plant,
         )
-        .map_err(TrialError::Plant)?;
+        .map_err(TrialError::Plant)?
+        .with_noise(
+            problem
+                .sensor_noise()
+                .map_err(|_| TrialError::Plant(PlantError::BadNoiseRate))?,
+        );
         let identifier = Box::new(
             Identifier::new(
                 setup.robot.clone(),
@@ -183,12 +211,14 @@ pub fn run_trial(
     } = Trial::new(problem, params, seed, trial)?;
     let mut test_length = 0.0f64;
     let mut by_iteration = Vec::new();
+    let mut sensor_errors = 0u32;
     let outcome = loop {
         match identifier.next_action() {
             Action::Finished(outcome) => break outcome,
             Action::MoveTo(target) => {
                 let moved = plant.execute(&target);
                 test_length += f64::from(moved.travelled);
+                sensor_errors += u32::from(moved.sensor_error);
                 if let Some(end) = identifier
                     .observe(moved.collided, &moved.reading)
                     .map_err(TrialError::Identifier)?
@@ -205,6 +235,7 @@ pub fn run_trial(
         outcome,
         test_length,
         fittest_wrong_by_iteration: by_iteration,
+        sensor_errors,
     })
 }
 
@@ -304,6 +335,11 @@ pub struct Summary {
     pub confident_fired: usize,
     pub confident_agreed: usize,
     pub reexamined: u64,
+    /// The simulated sensor's error rates, and the share of all tests
+    /// whose flag it got wrong.
+    pub false_contact_rate: f64,
+    pub missed_contact_rate: f64,
+    pub sensor_error_rate: f64,
     pub wall_s: f64,
     /// Mean h_abs of the fittest model at the end of each iteration (a
     /// finished trial keeps its last value).
@@ -390,6 +426,13 @@ impl Summary {
                 .filter(|r| r.confident_verdict() == Some(true))
                 .count(),
             reexamined: results.iter().map(|r| r.outcome.evolution.reexamined).sum(),
+            false_contact_rate: f64::from(problem.simulation.false_contact_rate),
+            missed_contact_rate: f64::from(problem.simulation.missed_contact_rate),
+            sensor_error_rate: results
+                .iter()
+                .map(|r| f64::from(r.sensor_errors))
+                .sum::<f64>()
+                / total_tests.max(1.0),
             wall_s,
             mean_fittest_wrong_by_iteration: curve,
         }
@@ -428,6 +471,9 @@ impl Summary {
             "confident_agreed": self.confident_agreed,
             "confident_agreement_rate": if self.confident_fired > 0 { self.confident_agreed as f64 / self.confident_fired as f64 } else { f64::NAN },
             "reexamined": self.reexamined,
+            "false_contact_rate": self.false_contact_rate,
+            "missed_contact_rate": self.missed_contact_rate,
+            "sensor_error_rate": self.sensor_error_rate,
             "wall_s": self.wall_s,
             "mean_fittest_h_abs_by_iteration": self.mean_fittest_wrong_by_iteration,
         })

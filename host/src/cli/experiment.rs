@@ -1,4 +1,4 @@
-use super::{CliError, progress_bar, thread_pool};
+use super::{CliError, NoiseArgs, progress_bar, thread_pool};
 use crate::config::{SpaceName, StrategyName};
 use crate::experiment::{Machine, Report, RowSpec, Spec, report, run_row};
 use clap::Subcommand;
@@ -43,6 +43,8 @@ struct RunArgs {
     /// shipped table2 files name `paper`].
     #[arg(long, value_enum)]
     strategy: Option<StrategyName>,
+    #[command(flatten)]
+    noise: NoiseArgs,
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -70,6 +72,10 @@ fn table(args: RunArgs) -> Result<(), CliError> {
         for row in &mut spec.rows {
             row.strategy = Some(strategy);
         }
+    }
+    let noise = args.noise.overrides()?;
+    for row in &mut spec.rows {
+        row.noise = noise;
     }
     let trials = args.trials.unwrap_or(spec.table1.trials);
     if trials == 0 {

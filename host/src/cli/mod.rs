@@ -60,3 +60,41 @@ pub(crate) fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, CliError>
         .num_threads(threads)
         .build()?)
 }
+
+/// `--false-contact-rate` and `--missed-contact-rate` of `simulate`,
+/// `experiment` and `bodyschema-sim`: the simulated collision sensor's
+/// error rates, each a probability.
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct NoiseArgs {
+    /// Chance that the simulated collision sensor reports a contact on a
+    /// free test, 0 to 1 [default: the config's
+    /// simulation.false_contact_rate, 0].
+    #[arg(long, value_name = "P")]
+    pub false_contact_rate: Option<f32>,
+    /// Chance that it misses the contact of a test that touches, 0 to 1
+    /// [default: the config's simulation.missed_contact_rate, 0].
+    #[arg(long, value_name = "P")]
+    pub missed_contact_rate: Option<f32>,
+}
+
+impl NoiseArgs {
+    /// The rates given, checked: an error names the flag.
+    pub fn overrides(self) -> Result<crate::simulate::NoiseOverride, CliError> {
+        for (flag, rate) in [
+            ("--false-contact-rate", self.false_contact_rate),
+            ("--missed-contact-rate", self.missed_contact_rate),
+        ] {
+            if let Some(rate) = rate
+                && !(0.0..=1.0).contains(&rate)
+            {
+                return Err(
+                    format!("{flag}: expected a probability from 0 to 1, found {rate}").into(),
+                );
+            }
+        }
+        Ok(crate::simulate::NoiseOverride {
+            false_contact_rate: self.false_contact_rate,
+            missed_contact_rate: self.missed_contact_rate,
+        })
+    }
+}

@@ -1,4 +1,4 @@
-use super::{CliError, progress_bar, thread_pool};
+use super::{CliError, NoiseArgs, progress_bar, thread_pool};
 use crate::config::{Problem, StrategyName};
 use crate::simulate::{Summary, run_trials};
 use bodyschema_core::identify::StopRule;
@@ -37,6 +37,8 @@ pub struct Args {
     /// Write the summary as JSON here.
     #[arg(long)]
     json: Option<PathBuf>,
+    #[command(flatten)]
+    noise: NoiseArgs,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -46,7 +48,9 @@ enum StopRuleArg {
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
+    let noise = args.noise.overrides()?;
     let mut problem = Problem::load(&args.config)?;
+    noise.apply(&mut problem);
     if let Some(population) = args.population {
         problem.algorithm.population = population;
     }
@@ -98,6 +102,14 @@ pub fn run(args: Args) -> Result<(), CliError> {
         "joints: {} reading, mutation rate {:.4}",
         summary.joints, summary.mutation_rate
     );
+    if summary.false_contact_rate > 0.0 || summary.missed_contact_rate > 0.0 {
+        println!(
+            "collision sensor: false contacts {} %, missed contacts {} %: {:.2} % of all tests wrong",
+            summary.false_contact_rate * 100.0,
+            summary.missed_contact_rate * 100.0,
+            summary.sensor_error_rate * 100.0
+        );
+    }
     println!(
         "| space | μ+λ | α | success % | h_abs(φ_g) | cand. models | cand. model rate % | tests performed | total test length [rad] |"
     );

@@ -10,6 +10,7 @@ use crate::space::AnySpace;
 use bodyschema_core::evolve::EvolutionParams;
 use bodyschema_core::identify::{Params, StopRule};
 use bodyschema_core::kinematics::JointReading;
+use bodyschema_core::plant::SensorNoise;
 use bodyschema_core::select::{SelectParams, SensorPdf};
 use bodyschema_core::space::{AxesSpace, OrderSpace};
 use serde::Deserialize;
@@ -88,6 +89,13 @@ pub struct SimulationSection {
     /// Largest joint change between two contact checks of the true robot.
     #[serde(default = "default_increment")]
     pub plant_increment: f32,
+    /// Chance that the simulated collision sensor reports a contact on a
+    /// free move (`bodyschema-sim` and `simulate`'s plant).
+    #[serde(default)]
+    pub false_contact_rate: f32,
+    /// Chance that it misses the contact of a move that touches.
+    #[serde(default)]
+    pub missed_contact_rate: f32,
 }
 
 fn default_trials() -> usize {
@@ -106,6 +114,8 @@ impl Default for SimulationSection {
             trials: default_trials(),
             seed: default_seed(),
             plant_increment: default_increment(),
+            false_contact_rate: 0.0,
+            missed_contact_rate: 0.0,
         }
     }
 }
@@ -188,6 +198,9 @@ impl Problem {
             ));
         }
         problem
+            .sensor_noise()
+            .map_err(|(key, message)| error(key, message))?;
+        problem
             .bus
             .validate(problem.setup.robot.module_count())
             .map_err(|(key, message)| error(key, message))?;
@@ -257,6 +270,25 @@ impl Problem {
             (key, message.to_string())
         })?;
         Ok(params)
+    }
+
+    /// The simulated collision sensor's error rates; on error the key
+    /// whose value is not a probability.
+    pub fn sensor_noise(&self) -> Result<SensorNoise, (&'static str, String)> {
+        let s = &self.simulation;
+        for (key, rate) in [
+            ("simulation.false_contact_rate", s.false_contact_rate),
+            ("simulation.missed_contact_rate", s.missed_contact_rate),
+        ] {
+            if !(0.0..=1.0).contains(&rate) {
+                return Err((
+                    key,
+                    format!("expected a probability from 0 to 1, found {rate}"),
+                ));
+            }
+        }
+        SensorNoise::new(s.false_contact_rate, s.missed_contact_rate)
+            .map_err(|e| ("simulation.false_contact_rate", e.to_string()))
     }
 
     pub fn sensor_pdf(&self) -> SensorPdf {

@@ -177,6 +177,9 @@ pub(crate) mod tests {
             confident_fired: 0,
             confident_agreed: 0,
             reexamined: 0,
+            false_contact_rate: 0.0,
+            missed_contact_rate: 0.0,
+            sensor_error_rate: 0.0,
             wall_s: 1.25,
             mean_fittest_wrong_by_iteration: (0..50).map(|i| 8.0 * 0.95f64.powi(i)).collect(),
         }

@@ -15,7 +15,7 @@ pub mod checks;
 pub mod report;
 
 use crate::config::{Problem, SpaceName, StrategyName};
-use crate::simulate::{self, Summary, TrialResult};
+use crate::simulate::{self, NoiseOverride, Summary, TrialResult};
 use bodyschema_core::identify::{Params, StopRule};
 use serde::Deserialize;
 use std::path::Path;
@@ -95,6 +95,10 @@ pub struct RowSpec {
     #[serde(default)]
     pub strategy: Option<StrategyName>,
     pub paper: PaperRow,
+    /// The collision sensor's error rates instead of the problem file's
+    /// (`experiment --false-contact-rate`, `--missed-contact-rate`).
+    #[serde(skip)]
+    pub noise: NoiseOverride,
 }
 
 /// A Table II row as printed: rates in percent, the others `[mean, std]`.
@@ -209,6 +213,7 @@ impl RowSpec {
         if let Some(strategy) = self.strategy {
             problem.algorithm.strategy = strategy;
         }
+        self.noise.apply(&mut problem);
         let params = problem.params(StopRule::Truth).map_err(|(key, message)| {
             format!(
                 "{} (row {}): key `{key}`: {message}",
