@@ -37,12 +37,18 @@ const MAX_WAIT: Duration = Duration::from_millis(20);
 
 /// Runs `sim` on `bus` until `stop` is set; then takes the frames already
 /// queued (an emergency stop sent just before the stop is obeyed) and
-/// returns.
+/// returns. A bus-off transmitter loses what the modules send; any other
+/// bus error ends the run.
 pub fn run(bus: &mut dyn Bus, sim: &mut Simulator, stop: &AtomicBool) -> Result<(), BusError> {
     let mut out: Vec<Frame> = Vec::new();
     let send = |bus: &mut dyn Bus, out: &mut Vec<Frame>| -> Result<(), BusError> {
         for frame in out.drain(..) {
-            bus.send(&frame)?;
+            match bus.send(&frame) {
+                // The modules' transmitters are off the bus; they still
+                // listen (and obey the emergency stop).
+                Err(BusError::BusOff { .. }) => {}
+                other => other?,
+            }
         }
         Ok(())
     };

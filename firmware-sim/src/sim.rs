@@ -27,9 +27,12 @@
 //! `FOLLOWING_ERROR` (it cannot follow, and detected no contact), which
 //! the host answers with the emergency stop.
 //!
-//! A setpoint with the sequence number of the one a module answered last
-//! is a repeat (a host retrying after a lost frame, a duplicated frame):
-//! the module answers it again with its current state and does not move.
+//! A setpoint whose sequence number is not newer than that of the one a
+//! module answered last (within half the 16-bit range) is a repeat (a host
+//! retrying after a lost frame, a duplicated frame) or a late copy: the
+//! module answers it with its current state and does not move (a repeat
+//! feeds the watchdog). A copy of a setpoint still waiting in the batch is
+//! answered with the batch.
 //!
 //! A batch also ends, incomplete, when a module gets a second setpoint or
 //! one with another sequence number, or [`BATCH_TIMEOUT`] after its first
@@ -94,7 +97,8 @@ pub struct SimStats {
     /// Valid frames not for any of the nodes (other nodes' setpoints,
     /// module frames).
     pub ignored: u64,
-    /// Setpoints answered again, without motion: repeats of the last one.
+    /// Setpoints answered without motion: repeats of the last one, or late
+    /// copies of earlier ones.
     pub repeats: u64,
     /// Tests, and those whose contact sensor erred.
     pub tests: u64,
@@ -398,10 +402,28 @@ impl Simulator {
         if node.state == NodeState::Booting {
             return;
         }
-        if node.last_sequence == Some(setpoint.sequence) {
+        if node
+            .last_sequence
+            .is_some_and(|last| setpoint.sequence.wrapping_sub(last) as i16 <= 0)
+        {
             self.stats.repeats += 1;
             let state = node.state_reply(setpoint.sequence);
+            let watchdog_wall = self.watchdog_wall;
+            if let Some(node) = self.nodes.get_mut(index)
+                && node.state == NodeState::Tracking
+            {
+                node.watchdog_at = Some(now + watchdog_wall);
+            }
             self.emit(index, Message::State(state), out);
+            return;
+        }
+        if self
+            .batch
+            .get(index)
+            .is_some_and(|s| s.is_some_and(|s| s.sequence == setpoint.sequence))
+        {
+            // A copy of the setpoint waiting in this batch: answered with it.
+            self.stats.repeats += 1;
             return;
         }
         let other_period = self
@@ -417,11 +439,14 @@ impl Simulator {
             *slot = Some(setpoint);
         }
         self.batch_since.get_or_insert(now);
-        let complete = self
-            .nodes
-            .iter()
-            .zip(&self.batch)
-            .all(|(n, s)| s.is_some() || n.state == NodeState::Booting);
+        // Complete once every module has its setpoint of this period, or
+        // has answered it already (a batch that timed out without the one
+        // whose setpoint was lost).
+        let complete = self.nodes.iter().zip(&self.batch).all(|(n, s)| {
+            s.is_some()
+                || n.state == NodeState::Booting
+                || n.last_sequence == Some(setpoint.sequence)
+        });
         if complete {
             self.run_batch(now, out);
         }

@@ -7,7 +7,7 @@
 #![allow(clippy::panic, clippy::unwrap_used, clippy::expect_used)]
 
 use bodyschema::bus::timing::SpeedFactor;
-use bodyschema::bus::{Bus, Frame, LoopbackBus, extended_frame};
+use bodyschema::bus::{Bus, Faults, Frame, LoopbackBus, extended_frame};
 use bodyschema::config::Problem;
 use bodyschema::robot::{IdentifyError, IdentifyOptions, IdentifyReport, identify};
 use bodyschema::simulate::{TrialSeeds, trial_truth};
@@ -83,13 +83,27 @@ pub struct Rig {
 impl Rig {
     /// Starts the simulator of `problem` with `truth` on a new bus.
     pub fn new(problem: &Problem, truth: Model, options: &SimOptions) -> Rig {
+        Rig::with_faults(problem, truth, options, None)
+    }
+
+    /// The same, with the simulator's endpoint injecting `faults` into
+    /// what it sends.
+    pub fn with_faults(
+        problem: &Problem,
+        truth: Model,
+        options: &SimOptions,
+        faults: Option<Faults>,
+    ) -> Rig {
         let bus = LoopbackBus::new();
         let stop = Arc::new(AtomicBool::new(false));
         let mut sim = match Simulator::new(problem, truth, options, Instant::now()) {
             Ok(sim) => sim,
             Err(e) => panic!("{e}"),
         };
-        let mut endpoint = bus.endpoint("loopback");
+        let mut endpoint = match faults {
+            Some(faults) => bus.faulty_endpoint("loopback", faults),
+            None => bus.endpoint("loopback"),
+        };
         let flag = Arc::clone(&stop);
         let handle = std::thread::spawn(move || {
             if let Err(e) = bodyschema_sim::run(&mut endpoint, &mut sim, &flag) {
@@ -116,6 +130,11 @@ impl Rig {
     /// An endpoint for the host.
     pub fn host(&self) -> Box<dyn Bus> {
         Box::new(self.bus.endpoint("loopback"))
+    }
+
+    /// An endpoint for the host that injects `faults` into what it sends.
+    pub fn faulty_host(&self, faults: Faults) -> Box<dyn Bus> {
+        Box::new(self.bus.faulty_endpoint("loopback", faults))
     }
 
     /// A station that records every frame on the bus until the rig stops.

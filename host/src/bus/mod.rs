@@ -22,7 +22,7 @@ mod socketcan;
 pub mod timing;
 
 pub use self::socketcan::{SocketCan, describe_open_error};
-pub use loopback::{LoopbackBus, LoopbackEndpoint};
+pub use loopback::{Faults, Injected, LoopbackBus, LoopbackEndpoint, REORDER_HOLD};
 
 use embedded_can::{ExtendedId, Id, StandardId};
 use std::fmt;
@@ -169,6 +169,9 @@ pub enum BusError {
     },
     /// Every other endpoint of a loopback bus is gone.
     Closed { iface: String },
+    /// The CAN controller went bus-off: it sent so many frames in error
+    /// that it took itself off the bus.
+    BusOff { iface: String },
 }
 
 impl fmt::Display for BusError {
@@ -181,6 +184,11 @@ impl fmt::Display for BusError {
                 source,
             } => write!(f, "{iface}: {operation} failed: {source}"),
             BusError::Closed { iface } => write!(f, "{iface}: the bus has no other endpoint left"),
+            BusError::BusOff { iface } => write!(
+                f,
+                "{iface}: the CAN controller is bus-off (too many transmit errors): check the \
+                 wiring, the termination and that every node uses the same bit rate"
+            ),
         }
     }
 }
@@ -189,7 +197,7 @@ impl std::error::Error for BusError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             BusError::Open { source, .. } | BusError::Io { source, .. } => Some(source),
-            BusError::Closed { .. } => None,
+            BusError::Closed { .. } | BusError::BusOff { .. } => None,
         }
     }
 }

@@ -20,8 +20,18 @@
 //! millisecond), so that the modules' watchdogs stay fed while the
 //! identifier computes the next test.
 //!
-//! Any failure (a module silent, lost, faulted, a target not reached, an
-//! abort from outside) queues the emergency stop and ends the driver.
+//! A lost frame costs a retry, not the run: a tick whose replies are not
+//! all in after a quarter of the reply timeout sends its setpoints again,
+//! with the same sequence number, to every module (a module answers a
+//! repeat without moving, and its watchdog stays fed), up to [`RETRIES`]
+//! times;
+//! the info request at discovery is repeated the same way. Duplicated and
+//! late replies are counted as stale and ignored.
+//!
+//! Any failure (a module silent, lost, faulted, restarted, a target not
+//! reached, an abort from outside) queues the emergency stop, three times
+//! over so that a lost frame does not leave a module running, and ends the
+//! driver.
 
 use super::config::DriverConfig;
 use bodyschema_core::kinematics::JointVector;
@@ -31,6 +41,13 @@ use std::fmt;
 use std::time::{Duration, Instant};
 
 use crate::bus::Frame;
+
+/// Repeats of a tick's setpoints (and of the info request) before the
+/// reply timeout ends the run.
+pub const RETRIES: u32 = 3;
+
+/// Copies of the emergency stop sent on a failure.
+const EMERGENCY_STOP_COPIES: usize = 3;
 
 /// What the driver tells its user.
 #[derive(Debug, Clone, PartialEq)]
@@ -84,6 +101,8 @@ pub struct Stats {
     pub unknown_node: u64,
     /// State replies that do not answer the outstanding tick.
     pub stale_replies: u64,
+    /// Setpoints and info requests sent again for want of a reply.
+    pub retransmitted: u64,
     /// Valid host commands from another sender on the bus.
     pub foreign_commands: u64,
 }
@@ -158,6 +177,8 @@ pub enum DriverError {
     },
     /// A module's heartbeat stopped.
     Lost { module: String, silent: Duration },
+    /// A module's heartbeat says it is in its power-on state again.
+    Restarted { module: String },
     /// A module reported a fault.
     ModuleFault { module: String, faults: Faults },
     /// A module did not reach its goal in time.
@@ -217,9 +238,14 @@ impl fmt::Display for DriverError {
                 timeout,
             } => write!(
                 f,
-                "{} sent no state reply to setpoint {sequence} within {} ms",
+                "{} sent no state reply to setpoint {sequence} within {} ms ({RETRIES} repeats)",
                 modules.join(", "),
                 timeout.as_millis()
+            ),
+            DriverError::Restarted { module } => write!(
+                f,
+                "{module} restarted during the run (its heartbeat reports the power-on state): \
+                 what it did since is unknown"
             ),
             DriverError::Lost { module, silent } => write!(
                 f,
@@ -267,6 +293,9 @@ struct NodeStatus {
 struct Tick {
     sequence: u16,
     sent_at: Instant,
+    /// When the setpoints go again to the modules that have not answered.
+    retry_at: Instant,
+    retries: u32,
 }
 
 #[derive(Debug, Clone)]
@@ -304,8 +333,14 @@ struct Motion {
 
 #[derive(Debug, Clone)]
 enum Phase {
-    Discovering { complete_at: Option<Instant> },
-    Querying { deadline: Instant },
+    Discovering {
+        complete_at: Option<Instant>,
+    },
+    Querying {
+        deadline: Instant,
+        retry_at: Instant,
+        retries: u32,
+    },
     Priming,
     Holding,
     Moving(Box<Motion>),
@@ -330,6 +365,8 @@ pub struct Driver {
     pending_move: Option<Vec<i32>>,
     /// Finishing: no new ticks, done once the outstanding one is answered.
     finishing: bool,
+    /// Ticks every module has answered.
+    completed_ticks: u64,
     transmit: VecDeque<Frame>,
     events: VecDeque<Event>,
     stats: Stats,
@@ -351,6 +388,7 @@ impl Driver {
             commanded: vec![0; n],
             pending_move: None,
             finishing: false,
+            completed_ticks: 0,
             transmit: VecDeque::new(),
             events: VecDeque::new(),
             stats: Stats::default(),
@@ -407,7 +445,9 @@ impl Driver {
         if self.is_finished() {
             return;
         }
-        self.send(Message::EmergencyStop);
+        for _ in 0..EMERGENCY_STOP_COPIES {
+            self.send(Message::EmergencyStop);
+        }
         self.phase = Phase::Failed;
         self.queued = None;
         self.events.push_back(Event::Failed(error));
@@ -474,6 +514,19 @@ impl Driver {
             Message::Heartbeat(hb) => {
                 status.last_heartbeat = Some(now);
                 status.heartbeat = Some(hb);
+                // Running, a module is never booting, nor idle once it has
+                // answered a setpoint (two complete ticks: a heartbeat sent
+                // before the first may arrive after it).
+                let running = matches!(
+                    self.phase,
+                    Phase::Priming | Phase::Holding | Phase::Moving(_)
+                );
+                let restarted = hb.state == wire::NodeState::Booting
+                    || (hb.state == wire::NodeState::Idle && self.completed_ticks >= 2);
+                if running && restarted {
+                    let module = self.cfg.label(index);
+                    self.abort(DriverError::Restarted { module });
+                }
             }
             Message::Info(info) => status.info = Some(info),
             Message::State(state) => {
@@ -501,7 +554,11 @@ impl Driver {
         match &self.phase {
             Phase::Failed | Phase::Done => None,
             Phase::Discovering { complete_at } => self.poll_discovery(now, *complete_at),
-            Phase::Querying { deadline } => self.poll_query(now, *deadline),
+            Phase::Querying {
+                deadline,
+                retry_at,
+                retries,
+            } => self.poll_query(now, *deadline, *retry_at, *retries),
             Phase::Priming | Phase::Holding | Phase::Moving(_) => self.poll_ticks(now),
         }
     }
@@ -557,8 +614,13 @@ impl Driver {
                 target: Target::All,
             });
             let deadline = now + self.cfg.reply_timeout;
-            self.phase = Phase::Querying { deadline };
-            return Some(deadline);
+            let retry_at = now + self.retry_interval();
+            self.phase = Phase::Querying {
+                deadline,
+                retry_at,
+                retries: 0,
+            };
+            return Some(retry_at);
         }
         if now >= timeout_at {
             self.abort(DriverError::Discovery {
@@ -571,7 +633,18 @@ impl Driver {
         Some(timeout_at)
     }
 
-    fn poll_query(&mut self, now: Instant, deadline: Instant) -> Option<Instant> {
+    /// How long a tick or the info request waits before it is repeated.
+    fn retry_interval(&self) -> Duration {
+        self.cfg.reply_timeout / (RETRIES + 1)
+    }
+
+    fn poll_query(
+        &mut self,
+        now: Instant,
+        deadline: Instant,
+        retry_at: Instant,
+        retries: u32,
+    ) -> Option<Instant> {
         if self.nodes.iter().all(|n| n.info.is_some()) {
             for (index, status) in self.nodes.iter().enumerate() {
                 let (Some(info), Some(spec)) = (&status.info, self.cfg.modules.get(index)) else {
@@ -617,7 +690,39 @@ impl Driver {
             self.abort(DriverError::NoInfo { missing });
             return None;
         }
-        Some(deadline)
+        if now >= retry_at && retries < RETRIES {
+            // The clear fault may have been lost too: both again, to the
+            // modules that have not answered.
+            let silent: Vec<_> = self
+                .cfg
+                .modules
+                .iter()
+                .zip(&self.nodes)
+                .filter(|(_, n)| n.info.is_none())
+                .map(|(m, _)| m.node)
+                .collect();
+            for node in silent {
+                self.send(Message::ClearFault {
+                    target: Target::Node(node),
+                });
+                self.send(Message::InfoRequest {
+                    target: Target::Node(node),
+                });
+                self.stats.retransmitted += 1;
+            }
+            let retry_at = now + self.retry_interval();
+            self.phase = Phase::Querying {
+                deadline,
+                retry_at,
+                retries: retries + 1,
+            };
+            return Some(retry_at.min(deadline));
+        }
+        Some(if retries < RETRIES {
+            retry_at.min(deadline)
+        } else {
+            deadline
+        })
     }
 
     fn poll_ticks(&mut self, now: Instant) -> Option<Instant> {
@@ -650,7 +755,15 @@ impl Driver {
                 });
                 return None;
             }
-            return earliest(next, deadline);
+            if now >= tick.retry_at && tick.retries < RETRIES {
+                self.repeat_tick(now);
+            }
+            let retry_at = self
+                .tick
+                .as_ref()
+                .filter(|t| t.retries < RETRIES)
+                .map_or(deadline, |t| t.retry_at.min(deadline));
+            return earliest(next, retry_at);
         }
         // A move replaces the next hold tick.
         if matches!(self.phase, Phase::Holding)
@@ -668,6 +781,32 @@ impl Driver {
                 earliest(next, at)
             }
             None => next,
+        }
+    }
+
+    /// The outstanding tick's setpoints again, same sequence number.
+    fn repeat_tick(&mut self, now: Instant) {
+        let retry_at = now + self.retry_interval();
+        let Some(tick) = &mut self.tick else {
+            return;
+        };
+        tick.retries += 1;
+        tick.retry_at = retry_at;
+        let sequence = tick.sequence;
+        // To every module: the ones that have answered answer again and
+        // their watchdogs stay fed.
+        for (spec, &target) in self.cfg.modules.iter().zip(&self.commanded) {
+            let setpoint = Setpoint {
+                node: spec.node,
+                position: target.clamp(spec.lower, spec.upper),
+                speed_limit: spec.speed_limit,
+                sequence,
+            };
+            if let Ok(frame) = Message::Setpoint(setpoint).encode::<Frame>() {
+                self.transmit.push_back(frame);
+                self.stats.setpoints += 1;
+                self.stats.retransmitted += 1;
+            }
         }
     }
 
@@ -697,6 +836,8 @@ impl Driver {
         self.tick = Some(Tick {
             sequence: self.sequence,
             sent_at: now,
+            retry_at: now + self.retry_interval(),
+            retries: 0,
         });
     }
 
@@ -757,6 +898,7 @@ impl Driver {
         let Some(tick) = self.tick.take() else {
             return;
         };
+        self.completed_ticks += 1;
         let fault = self.nodes.iter().enumerate().find_map(|(i, n)| {
             let faults = n.reply?.faults;
             (!faults.is_empty()).then_some((i, faults))

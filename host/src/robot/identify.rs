@@ -130,8 +130,15 @@ impl fmt::Display for IdentifyError {
             IdentifyFailure::Driver(e) => write!(f, "{e}")?,
             IdentifyFailure::Identifier(e) => write!(f, "identifier: {e}")?,
         }
-        if self.session.as_ref().is_some_and(|s| s.emergency_stop) {
-            f.write_str("; the emergency stop was sent to every module")?;
+        match &self.session {
+            Some(session) if session.emergency_stop => {
+                f.write_str("; the emergency stop was sent to every module")?;
+            }
+            // The driver sends it on every failure: the bus refused it.
+            Some(_) if matches!(self.error, IdentifyFailure::Driver(_)) => f.write_str(
+                "; the emergency stop could not be sent: the modules' watchdogs hold them",
+            )?,
+            _ => {}
         }
         Ok(())
     }

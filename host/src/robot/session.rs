@@ -226,10 +226,14 @@ fn io_loop(
         }
         let deadline = driver.poll(now);
         while let Some(frame) = driver.poll_transmit() {
-            emergency_stop |= frame.raw_id() == 0 && !frame.is_extended();
-            write_log(&mut log, &frame);
-            if let Err(e) = bus.send(&frame) {
-                driver.abort(DriverError::Bus(e.to_string()));
+            // The log holds what went on the bus; a frame the bus refused
+            // did not.
+            match bus.send(&frame) {
+                Ok(()) => {
+                    emergency_stop |= frame.raw_id() == 0 && !frame.is_extended();
+                    write_log(&mut log, &frame);
+                }
+                Err(e) => driver.abort(DriverError::Bus(e.to_string())),
             }
         }
         while let Some(event) = driver.poll_event() {
