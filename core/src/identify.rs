@@ -683,7 +683,7 @@ mod tests {
     use super::*;
     use crate::kinematics::Axis;
     use crate::plant::{Plant, draw_truth};
-    use crate::select::SensorPdf;
+    use crate::sensor::SensorPdf;
     use crate::space::OrderSpace;
     use crate::testing::{self, q};
     use std::vec::Vec;

@@ -30,6 +30,7 @@ pub mod plant;
 pub mod predict;
 pub mod random;
 pub mod select;
+pub mod sensor;
 pub mod space;
 #[cfg(test)]
 mod testing;

@@ -12,7 +12,7 @@
 
 use crate::collision::model_collides;
 use crate::kinematics::{JointMotions, JointVector, Model, PosedRobot, Robot};
-use crate::select::SensorPdf;
+use crate::sensor::SensorPdf;
 use crate::space::ModelSpace;
 use crate::world::World;
 use rand_core::{Rng, SeedableRng};

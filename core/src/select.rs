@@ -19,7 +19,8 @@
 use crate::evolve::Population;
 use crate::kinematics::{JointMotions, JointVector, PosedRobot, Robot};
 use crate::predict::Predictor;
-use crate::random::{uniform, unit};
+use crate::random::uniform;
+use crate::sensor::SensorPdf;
 use crate::world::World;
 use rand_core::Rng;
 
@@ -31,37 +32,6 @@ pub const MAX_PATH_CHECKS: usize = 8;
 /// [`crate::predict`]): 12 KB, room for 28 distinct free arms of Baxter.
 /// On the Baxter order problem 512 is no faster, 128 is 10 % slower.
 pub const POOL_CAPSULES: usize = 256;
-
-/// The joint-sensor PDF about a commanded position: where the joint may
-/// really be when its encoder reads the command.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum SensorPdf {
-    /// Uniform in `±Δq`.
-    Uniform,
-    /// Normal with σ = Δq/2, truncated at `±Δq`.
-    Gaussian,
-}
-
-impl SensorPdf {
-    /// One error for a joint of accuracy `accuracy`.
-    pub fn sample(self, accuracy: f32, rng: &mut dyn Rng) -> f32 {
-        match self {
-            SensorPdf::Uniform => uniform(rng, -accuracy, accuracy),
-            SensorPdf::Gaussian => {
-                // Box–Muller, redrawn beyond 2σ (bounded: 2σ holds 95 %).
-                for _ in 0..32 {
-                    let (u, v) = (unit(rng).max(f32::MIN_POSITIVE), unit(rng));
-                    let z =
-                        libm::sqrtf(-2.0 * libm::logf(u)) * libm::cosf(core::f32::consts::TAU * v);
-                    if libm::fabsf(z) <= 2.0 {
-                        return z * accuracy * 0.5;
-                    }
-                }
-                0.0
-            }
-        }
-    }
-}
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SelectParams {

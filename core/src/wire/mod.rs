@@ -34,8 +34,9 @@ pub use id::{
 pub use message::{FirmwareVersion, Heartbeat, Info, Message, Setpoint, State};
 pub use status::{Faults, ModuleKind, NodeState};
 pub use units::{
-    MAX_SPEED, POSITION_SCALE, SPEED_SCALE, position_from_micro, position_to_micro,
-    position_to_micro_saturating, speed_from_milli, speed_to_milli,
+    MAX_SPEED, POSITION_SCALE, SPEED_SCALE, lower_limit_to_micro, position_from_micro,
+    position_to_micro, position_to_micro_saturating, speed_from_milli, speed_to_milli,
+    upper_limit_to_micro,
 };
 
 /// The revision of this protocol, reported in [`Info::protocol`].
@@ -107,6 +108,26 @@ pub enum Error {
     NotFinite,
     /// A conversion got a finite value the wire type cannot hold.
     OutOfRange,
+}
+
+impl Error {
+    /// A short stable name of the error's kind, for counters and logs:
+    /// `extended_id`, `remote_frame`, `invalid_node`, `unknown_command`,
+    /// `broadcast_not_allowed`, `broadcast_only`, `bad_length`,
+    /// `invalid_value`, or `other` for the conversion errors.
+    pub const fn kind(&self) -> &'static str {
+        match self {
+            Error::ExtendedId => "extended_id",
+            Error::RemoteFrame => "remote_frame",
+            Error::InvalidNode { .. } => "invalid_node",
+            Error::UnknownCommand { .. } => "unknown_command",
+            Error::BroadcastNotAllowed { .. } => "broadcast_not_allowed",
+            Error::BroadcastOnly { .. } => "broadcast_only",
+            Error::BadLength { .. } => "bad_length",
+            Error::InvalidValue { .. } => "invalid_value",
+            Error::Unencodable | Error::NotFinite | Error::OutOfRange => "other",
+        }
+    }
 }
 
 impl core::fmt::Display for Field {

@@ -4,6 +4,8 @@
 //! Each type converts from its wire byte with a check (an unknown value is an
 //! error, never a silent default) and back without one.
 
+use crate::kinematics::JointKind;
+
 /// The joint of a module, and so the unit of its positions.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[repr(u8)]
@@ -12,6 +14,25 @@ pub enum ModuleKind {
     Revolute = 0,
     /// Slides: positions in micro-metres, speeds in milli-metres per second.
     Prismatic = 1,
+}
+
+/// A module's kind is its joint's kind.
+impl From<JointKind> for ModuleKind {
+    fn from(kind: JointKind) -> ModuleKind {
+        match kind {
+            JointKind::Revolute => ModuleKind::Revolute,
+            JointKind::Prismatic => ModuleKind::Prismatic,
+        }
+    }
+}
+
+impl From<ModuleKind> for JointKind {
+    fn from(kind: ModuleKind) -> JointKind {
+        match kind {
+            ModuleKind::Revolute => JointKind::Revolute,
+            ModuleKind::Prismatic => JointKind::Prismatic,
+        }
+    }
 }
 
 impl ModuleKind {
@@ -126,6 +147,40 @@ impl Faults {
     #[must_use]
     pub const fn difference(self, other: Faults) -> Faults {
         Faults(self.0 & !other.0)
+    }
+}
+
+impl Faults {
+    /// Every assigned bit with its name, lowest bit first.
+    pub const NAMED: [(Faults, &'static str); 8] = [
+        (Faults::WATCHDOG, "watchdog"),
+        (Faults::EMERGENCY_STOP, "emergency stop"),
+        (Faults::POSITION_LIMIT, "position limit"),
+        (Faults::FOLLOWING_ERROR, "following error"),
+        (Faults::ENCODER, "encoder"),
+        (Faults::OVER_TEMPERATURE, "over temperature"),
+        (Faults::SUPPLY, "supply"),
+        (Faults::INTERNAL, "internal"),
+    ];
+}
+
+/// The names of the set bits, e.g. `watchdog, emergency stop`, or `none`.
+impl core::fmt::Display for Faults {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        if self.is_empty() {
+            return f.write_str("none");
+        }
+        let mut first = true;
+        for (bit, name) in Faults::NAMED {
+            if self.contains(bit) {
+                if !first {
+                    f.write_str(", ")?;
+                }
+                f.write_str(name)?;
+                first = false;
+            }
+        }
+        Ok(())
     }
 }
 

@@ -751,3 +751,103 @@ fn wire_random_frames_round_trip() {
         "some error never produced: {seen:?}"
     );
 }
+
+#[test]
+fn error_kinds_are_stable_names() {
+    let cases = [
+        (Error::ExtendedId, "extended_id"),
+        (Error::RemoteFrame, "remote_frame"),
+        (Error::InvalidNode { node: 63 }, "invalid_node"),
+        (Error::UnknownCommand { command: 31 }, "unknown_command"),
+        (
+            Error::BroadcastNotAllowed {
+                command: Command::Setpoint,
+            },
+            "broadcast_not_allowed",
+        ),
+        (
+            Error::BroadcastOnly {
+                command: Command::EmergencyStop,
+                node: 3,
+            },
+            "broadcast_only",
+        ),
+        (
+            Error::BadLength {
+                command: Command::Setpoint,
+                expected: 8,
+                actual: 3,
+            },
+            "bad_length",
+        ),
+        (
+            Error::InvalidValue {
+                field: Field::Flags,
+                value: 2,
+            },
+            "invalid_value",
+        ),
+        (Error::Unencodable, "other"),
+        (Error::NotFinite, "other"),
+        (Error::OutOfRange, "other"),
+    ];
+    for (error, kind) in cases {
+        assert_eq!(error.kind(), kind, "{error}");
+    }
+}
+
+#[test]
+fn faults_display_their_names() {
+    assert_eq!(Faults::NONE.to_string(), "none");
+    assert_eq!(
+        (Faults::EMERGENCY_STOP | Faults::WATCHDOG).to_string(),
+        "watchdog, emergency stop"
+    );
+    assert_eq!(
+        Faults::from_bits(0xff).to_string(),
+        "watchdog, emergency stop, position limit, following error, encoder, \
+         over temperature, supply, internal"
+    );
+    let all = Faults::NAMED
+        .iter()
+        .fold(Faults::NONE, |set, (bit, _)| set | *bit);
+    assert_eq!(all.bits(), 0xff);
+}
+
+#[test]
+fn joint_limits_round_inwards() {
+    assert_eq!(lower_limit_to_micro(0.000_001_5), Ok(2));
+    assert_eq!(upper_limit_to_micro(0.000_001_5), Ok(1));
+    assert_eq!(lower_limit_to_micro(-0.000_001_5), Ok(-1));
+    assert_eq!(upper_limit_to_micro(-0.000_001_5), Ok(-2));
+    assert_eq!(lower_limit_to_micro(0.000_000_4), Ok(1));
+    assert_eq!(upper_limit_to_micro(0.000_000_4), Ok(0));
+    for limit in [-3.05_f32, -0.5, 0.0, 0.25, 2.618] {
+        let lower = lower_limit_to_micro(limit).unwrap();
+        let upper = upper_limit_to_micro(limit).unwrap();
+        assert!(
+            f64::from(lower) / POSITION_SCALE >= f64::from(limit),
+            "{limit}"
+        );
+        assert!(
+            f64::from(upper) / POSITION_SCALE <= f64::from(limit),
+            "{limit}"
+        );
+    }
+    assert_eq!(lower_limit_to_micro(f32::NAN), Err(Error::NotFinite));
+    assert_eq!(upper_limit_to_micro(f32::INFINITY), Err(Error::NotFinite));
+    assert_eq!(lower_limit_to_micro(3000.0), Err(Error::OutOfRange));
+    assert_eq!(upper_limit_to_micro(-3000.0), Err(Error::OutOfRange));
+}
+
+#[test]
+fn module_kinds_are_joint_kinds() {
+    use crate::kinematics::JointKind;
+    for kind in [JointKind::Revolute, JointKind::Prismatic] {
+        assert_eq!(JointKind::from(ModuleKind::from(kind)), kind);
+    }
+    assert_eq!(
+        ModuleKind::from(JointKind::Prismatic),
+        ModuleKind::Prismatic
+    );
+}

@@ -6,8 +6,10 @@
 //! resolution. Speed limits travel as `u16` milli-units per second: 0 to
 //! 65.535 rad/s (or m/s) at 1 m-unit/s resolution.
 //!
-//! Every function rounds to the nearest integer, halves away from zero, in
-//! `f64` so that no precision of the `f32` input is lost before rounding.
+//! Every function rounds in `f64`, so that no precision of the `f32` input
+//! is lost before rounding: to the nearest integer, halves away from zero,
+//! except the joint-limit conversions, which round inwards so that a target
+//! clamped to a converted limit lies within the `f32` limit.
 //! None of them panics: a NaN or an infinity is [`Error::NotFinite`]; a
 //! finite value that does not fit is [`Error::OutOfRange`] for the strict
 //! position conversion and is clamped by the saturating ones.
@@ -53,6 +55,32 @@ pub fn position_to_micro_saturating(value: f32) -> Result<i32, Error> {
     }
     // `as` saturates at the i32 bounds.
     Ok(round_half_away(f64::from(value) * POSITION_SCALE) as i32)
+}
+
+/// A lower joint limit as micro-units, rounded up (inwards).
+///
+/// Errors: [`Error::NotFinite`] for NaN and ±∞; [`Error::OutOfRange`] when
+/// the rounded value does not fit an `i32`.
+pub fn lower_limit_to_micro(value: f32) -> Result<i32, Error> {
+    limit_to_micro(value, libm::ceil)
+}
+
+/// An upper joint limit as micro-units, rounded down (inwards). Errors as
+/// [`lower_limit_to_micro`].
+pub fn upper_limit_to_micro(value: f32) -> Result<i32, Error> {
+    limit_to_micro(value, libm::floor)
+}
+
+fn limit_to_micro(value: f32, round: fn(f64) -> f64) -> Result<i32, Error> {
+    if !value.is_finite() {
+        return Err(Error::NotFinite);
+    }
+    let rounded = round(f64::from(value) * POSITION_SCALE);
+    if !(rounded >= f64::from(i32::MIN) && rounded <= f64::from(i32::MAX)) {
+        return Err(Error::OutOfRange);
+    }
+    // In range and integral, so the cast is exact.
+    Ok(rounded as i32)
 }
 
 /// Micro-units back to radians (or metres): the nearest `f32`. Never fails.
