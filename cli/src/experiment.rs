@@ -1,6 +1,6 @@
 use super::{CliError, progress_bar, thread_pool};
-use crate::config::{SpaceName, StrategyName};
-use crate::experiment::{Machine, Report, RowSpec, Spec, report, run_row};
+use bodyschema_host::config::{SpaceName, StrategyName};
+use bodyschema_host::experiment::{Machine, Report, RowSpec, Spec, report, run_row};
 use clap::Subcommand;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -124,7 +124,7 @@ fn run_one(
     row: &RowSpec,
     trials: usize,
     seed: u64,
-) -> Result<crate::experiment::RowResult, CliError> {
+) -> Result<bodyschema_host::experiment::RowResult, CliError> {
     let bar = progress_bar(trials as u64, &row.label());
     let result = pool.install(|| run_row(spec, row, trials, seed, &|_| bar.inc(1)))?;
     let s = &result.summary;
@@ -141,7 +141,7 @@ fn run_one(
 #[cfg(test)]
 mod tests {
     use super::CliError;
-    use crate::cli::Cli;
+    use crate::Cli;
     use clap::Parser;
 
     /// A four-row experiment on the 4-module test arm (M = 24).

@@ -1,12 +1,14 @@
 //! `bodyschema identify`: identify the robot on a CAN bus.
 
 use super::{CliError, progress_bar};
-use crate::bus::SocketCan;
-use crate::bus::timing::SpeedFactor;
-use crate::config::{Problem, SpaceName, StrategyName};
-use crate::log::CandumpWriter;
-use crate::robot::identify::describe_model;
-use crate::robot::{BusOverrides, FrameLog, IdentifyOptions, IdentifyReport, Progress, identify};
+use bodyschema_host::bus::SocketCan;
+use bodyschema_host::bus::timing::SpeedFactor;
+use bodyschema_host::config::{Problem, SpaceName, StrategyName};
+use bodyschema_host::log::CandumpWriter;
+use bodyschema_host::robot::identify::describe_model;
+use bodyschema_host::robot::{
+    BusOverrides, FrameLog, IdentifyOptions, IdentifyReport, Progress, identify,
+};
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::sync::Arc;

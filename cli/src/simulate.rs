@@ -1,7 +1,7 @@
 use super::{CliError, progress_bar, thread_pool};
-use crate::config::{Problem, StrategyName};
-use crate::simulate::{Summary, run_trials};
 use bodyschema_core::identify::StopRule;
+use bodyschema_host::config::{Problem, StrategyName};
+use bodyschema_host::simulate::{Summary, run_trials};
 use std::path::PathBuf;
 use std::time::Instant;
 

@@ -19,16 +19,16 @@
 //! Motion advances per setpoint received (one control period each), never
 //! per clock tick, so a run's result does not depend on scheduling; only
 //! heartbeats and the watchdog read the clock, scaled by the speed factor
-//! (`bodyschema::bus::timing`).
+//! (`bodyschema_host::bus::timing`).
 
 pub mod node;
 pub mod sim;
 
 pub use sim::{NodeSummary, SimOptions, SimReport, SimStats, Simulator};
 
-use bodyschema::bus::{Bus, BusError, Frame};
-use bodyschema::config::Problem;
 use bodyschema_core::kinematics::{Axis, Model, Slot};
+use bodyschema_host::bus::{Bus, BusError, Frame};
+use bodyschema_host::config::Problem;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
@@ -113,10 +113,10 @@ pub fn parse_truth(problem: &Problem, spec: &str) -> Result<Model, String> {
     let model = Model::from_slots(&slots).ok_or_else(|| format!("`{spec}`: too many positions"))?;
     if problem.space.rank(&model).is_none() {
         let hint = match problem.space_name {
-            bodyschema::config::SpaceName::Order => {
+            bodyschema_host::config::SpaceName::Order => {
                 "a permutation of each arm's own modules, each with its own axis"
             }
-            bodyschema::config::SpaceName::Axes => {
+            bodyschema_host::config::SpaceName::Axes => {
                 "every module at its own position, the known axes as built"
             }
         };

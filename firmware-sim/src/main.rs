@@ -1,10 +1,11 @@
 //! `bodyschema-sim --iface vcan0 --config configs/baxter-order.toml
 //! [--truth SPEC | --seed S] [--rate HZ] [--speed S]`
 
-use bodyschema::bus::timing::SpeedFactor;
-use bodyschema::bus::{Bus, SocketCan};
-use bodyschema::config::Problem;
-use bodyschema::simulate::{TrialSeeds, trial_truth};
+use bodyschema_host::bus::timing::SpeedFactor;
+use bodyschema_host::bus::{Bus, SocketCan};
+use bodyschema_host::config::Problem;
+use bodyschema_host::seeds::TrialSeeds;
+use bodyschema_host::simulate::trial_truth;
 use bodyschema_sim::{SimOptions, Simulator, parse_truth, run};
 use clap::Parser;
 use std::process::ExitCode;
@@ -102,7 +103,7 @@ fn run_main(args: Args) -> Result<(), String> {
             node.node.get(),
             node.name,
             node.state,
-            bodyschema::robot::driver::fault_names(node.faults),
+            node.faults,
             node.record.setpoints,
             node.record.emergency_stops,
             node.record.contacts

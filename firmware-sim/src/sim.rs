@@ -24,17 +24,15 @@
 //! gets its replies.
 
 use crate::node::{Contact, Encoder, Node, NodeConfig};
-use bodyschema::bus::Frame;
-use bodyschema::bus::timing::{Floor, SpeedFactor};
-use bodyschema::config::Problem;
-use bodyschema::robot::config::limit_micro;
-use bodyschema::robot::driver::error_kind;
-use bodyschema_core::kinematics::{JointKind, JointVector, Model};
+use bodyschema_core::kinematics::{JointVector, Model};
 use bodyschema_core::plant::Plant;
 use bodyschema_core::wire::{
     self, FirmwareVersion, Heartbeat, Info, Message, ModuleKind, NodeId, NodeState, Setpoint,
     State, Target,
 };
+use bodyschema_host::bus::Frame;
+use bodyschema_host::bus::timing::{Floor, SpeedFactor};
+use bodyschema_host::config::Problem;
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::collections::BTreeMap;
@@ -173,19 +171,16 @@ impl Simulator {
                 .cloned()
                 .unwrap_or_else(|| format!("module {index}"));
             let node = NodeId::new(raw).ok_or_else(|| format!("bad node id {raw}"))?;
-            let (Some(lower), Some(upper)) = (
-                limit_micro(joint.lower, true),
-                limit_micro(joint.upper, false),
+            let (Ok(lower), Ok(upper)) = (
+                wire::lower_limit_to_micro(joint.lower),
+                wire::upper_limit_to_micro(joint.upper),
             ) else {
                 return Err(format!("{name}: joint limits do not fit the wire"));
             };
             let config = NodeConfig {
                 node,
                 name,
-                kind: match joint.kind {
-                    JointKind::Revolute => ModuleKind::Revolute,
-                    JointKind::Prismatic => ModuleKind::Prismatic,
-                },
+                kind: ModuleKind::from(joint.kind),
                 lower,
                 upper,
                 max_velocity: f64::from(joint.max_velocity),
@@ -289,7 +284,7 @@ impl Simulator {
         let message = match Message::decode(frame) {
             Ok(message) => message,
             Err(error) => {
-                *self.stats.invalid.entry(error_kind(&error)).or_insert(0) += 1;
+                *self.stats.invalid.entry(error.kind()).or_insert(0) += 1;
                 return;
             }
         };

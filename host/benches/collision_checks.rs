@@ -9,11 +9,11 @@
 //! (`collides`), and both (`model_collides`, what a prediction costs). The
 //! throughput criterion prints is checks per second.
 
-use bodyschema::config::Problem;
 use bodyschema_core::collision::{collides, model_collides};
 use bodyschema_core::kinematics::{JointMotions, Model, PosedRobot, pose_robot};
 use bodyschema_core::random::uniform;
 use bodyschema_core::space::ModelSpace;
+use bodyschema_host::config::Problem;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;

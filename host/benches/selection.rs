@@ -13,12 +13,12 @@
 //! α·γ·β + (μ+λ−γ)·β sampled paths (1050 for α = 5, 450 for α = 1), each
 //! at up to `path_checks` points (a path stops at its first contact).
 
-use bodyschema::config::Problem;
-use bodyschema::simulate::Trial;
 use bodyschema_core::evolve::Population;
 use bodyschema_core::identify::{Action, Params, StopRule};
 use bodyschema_core::kinematics::{JointVector, PosedRobot};
 use bodyschema_core::select::select_test;
+use bodyschema_host::config::Problem;
+use bodyschema_host::simulate::Trial;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;

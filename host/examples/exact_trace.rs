@@ -3,13 +3,13 @@
 //! its best and where the truth stands (mismatches of the truth / of the
 //! best), and at the end how often the truth itself mispredicted.
 //!
-//! `cargo run --release -p bodyschema --example exact_trace -- configs/baxter-order.toml TRIAL [SEED]`
+//! `cargo run --release -p bodyschema-host --example exact_trace -- configs/baxter-order.toml TRIAL [SEED]`
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)]
 
-use bodyschema::config::Problem;
-use bodyschema::simulate::Trial;
 use bodyschema_core::identify::{Action, StopRule};
 use bodyschema_core::space::ModelSpace;
+use bodyschema_host::config::Problem;
+use bodyschema_host::simulate::Trial;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();

@@ -2,10 +2,10 @@
 //! model at the end of each iteration, from `simulate --json` files, with
 //! x = iteration × tests per iteration.
 //!
-//! `cargo run --release -p bodyschema --example fig_tests -- OUT.svg TITLE LABEL:TESTS_PER_ITERATION:FILE.json ...`
+//! `cargo run --release -p bodyschema-host --example fig_tests -- OUT.svg TITLE LABEL:TESTS_PER_ITERATION:FILE.json ...`
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)]
 
-use bodyschema::plot::{Chart, Series};
+use bodyschema_host::plot::{Chart, Series};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();

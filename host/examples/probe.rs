@@ -5,17 +5,18 @@
 //! 2. how often models k elements away from the truth disagree with the
 //!    robot on random 2 rad motions, by k.
 //!
-//! `cargo run --release -p bodyschema --example probe -- configs/baxter-order.toml 3`
+//! `cargo run --release -p bodyschema-host --example probe -- configs/baxter-order.toml 3`
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)]
 
-use bodyschema::config::Problem;
-use bodyschema::simulate::{Trial, TrialSeeds, trial_truth};
 use bodyschema_core::collision::model_collides;
 use bodyschema_core::identify::{Action, StopRule};
 use bodyschema_core::kinematics::{JointMotions, JointVector, Model, PosedRobot};
 use bodyschema_core::plant::Plant;
 use bodyschema_core::random::uniform;
 use bodyschema_core::space::ModelSpace;
+use bodyschema_host::config::Problem;
+use bodyschema_host::seeds::TrialSeeds;
+use bodyschema_host::simulate::{Trial, trial_truth};
 use rand_core::SeedableRng;
 use std::collections::BTreeMap;
 

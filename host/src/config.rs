@@ -16,7 +16,8 @@ use bodyschema_core::identify::{Params, StopRule, Strategy};
 use bodyschema_core::kinematics::{
     Arm, Axis, Joint, JointKind, JointReading, JointVector, Link, Module, Robot,
 };
-use bodyschema_core::select::{SelectParams, SensorPdf};
+use bodyschema_core::select::SelectParams;
+use bodyschema_core::sensor::SensorPdf;
 use bodyschema_core::space::{AxesSpace, OrderSpace};
 use bodyschema_core::world::{Shape, World};
 use nalgebra::{Translation3, UnitQuaternion};

@@ -2,7 +2,8 @@
 //! (the core's plant), many trials in parallel, deterministic per seed.
 
 use crate::config::Problem;
-use crate::space::AnySpace;
+use crate::identifier::HostIdentifier;
+use crate::seeds::TrialSeeds;
 use bodyschema_core::identify::{Action, Identifier, Outcome, Params, StopReason};
 use bodyschema_core::kinematics::Model;
 use bodyschema_core::plant::{Plant, draw_truth};
@@ -11,18 +12,6 @@ use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
 use std::fmt;
-
-/// Largest μ + λ the host accepts.
-pub const POPULATION_CAPACITY: usize = 256;
-/// Most models one run may examine.
-pub const BANK_CAPACITY: usize = 16384;
-/// Most candidates the exact strategy scores, over all arms: the orders of
-/// two arms of 8 modules (2 × 8!), or up to 3^10 axes choices in all.
-/// Larger spaces fall back to the paper's strategy.
-pub const EXACT_CAPACITY: usize = 2 * 40_320;
-
-/// The identifier every host driver runs.
-pub type HostIdentifier = Identifier<AnySpace, POPULATION_CAPACITY, BANK_CAPACITY, EXACT_CAPACITY>;
 
 /// Draws of a true model allowed before giving up on a start in collision.
 const TRUTH_ATTEMPTS: u32 = 100_000;
@@ -51,34 +40,6 @@ impl fmt::Display for TrialError {
 }
 
 impl std::error::Error for TrialError {}
-
-/// The seeds of one trial, derived from the run's seed and the trial index
-/// (SplitMix64), so that a trial's result does not depend on thread count.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct TrialSeeds {
-    pub truth: u64,
-    pub identifier: u64,
-    pub plant: u64,
-}
-
-fn splitmix64(state: &mut u64) -> u64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
-impl TrialSeeds {
-    pub fn new(seed: u64, trial: usize) -> TrialSeeds {
-        let mut state = seed ^ (trial as u64).wrapping_mul(0xD1B5_4A32_D192_ED03);
-        TrialSeeds {
-            truth: splitmix64(&mut state),
-            identifier: splitmix64(&mut state),
-            plant: splitmix64(&mut state),
-        }
-    }
-}
 
 /// The hidden true model of a trial.
 pub fn trial_truth(problem: &Problem, seed: u64) -> Result<Model, TrialError> {

@@ -6,13 +6,14 @@
 //! These are test helpers: a failure panics, which fails the test.
 #![allow(clippy::panic, clippy::unwrap_used, clippy::expect_used)]
 
-use bodyschema::bus::timing::SpeedFactor;
-use bodyschema::bus::{Bus, Frame, LoopbackBus, extended_frame};
-use bodyschema::config::Problem;
-use bodyschema::robot::{IdentifyError, IdentifyOptions, IdentifyReport, identify};
-use bodyschema::simulate::{TrialSeeds, trial_truth};
 use bodyschema_core::kinematics::Model;
 use bodyschema_core::wire::{Message, NodeId};
+use bodyschema_host::bus::timing::SpeedFactor;
+use bodyschema_host::bus::{Bus, Frame, LoopbackBus, extended_frame};
+use bodyschema_host::config::Problem;
+use bodyschema_host::robot::{IdentifyError, IdentifyOptions, IdentifyReport, identify};
+use bodyschema_host::seeds::TrialSeeds;
+use bodyschema_host::simulate::trial_truth;
 use bodyschema_sim::{SimOptions, SimReport, Simulator};
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;

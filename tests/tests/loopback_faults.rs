@@ -8,14 +8,13 @@
     clippy::indexing_slicing
 )]
 
-use bodyschema::bus::Frame;
-use bodyschema::log::{CandumpWriter, parse_log};
-use bodyschema::robot::config::limit_micro;
-use bodyschema::robot::{
-    BusOverrides, DriverConfig, DriverError, FrameLog, IdentifyOptions, Session, identify,
-};
 use bodyschema_core::kinematics::JointVector;
 use bodyschema_core::wire::{self, Faults, Message, NodeId, NodeState, Setpoint, Target};
+use bodyschema_host::bus::Frame;
+use bodyschema_host::log::{CandumpWriter, parse_log};
+use bodyschema_host::robot::{
+    BusOverrides, DriverConfig, DriverError, FrameLog, IdentifyOptions, Session, identify,
+};
 use bodyschema_sim::SimReport;
 use bodyschema_tests::{
     Rig, SharedBuffer, options, problem, run_loopback, seeded_truth, sim_options, speed,
@@ -179,8 +178,8 @@ fn setpoints_never_exceed_the_joint_limits() {
             let index = usize::from(s.node.get() - 1);
             let joint = &robot.module(index).unwrap().joint;
             let (lower, upper) = (
-                limit_micro(joint.lower, true).unwrap(),
-                limit_micro(joint.upper, false).unwrap(),
+                wire::lower_limit_to_micro(joint.lower).unwrap(),
+                wire::upper_limit_to_micro(joint.upper).unwrap(),
             );
             assert!(
                 (lower..=upper).contains(&s.position),
@@ -302,7 +301,7 @@ fn the_frame_log_holds_every_frame_and_parses_back() {
 /// The simulator alone, driven frame by frame from a test endpoint.
 #[test]
 fn the_watchdog_holds_and_latches_until_clear_fault() {
-    use bodyschema::bus::Bus;
+    use bodyschema_host::bus::Bus;
     let problem = problem("arm4-order.toml");
     let truth = seeded_truth(&problem, 1);
     let rig = Rig::new(&problem, truth, &sim_options(1));

@@ -7,11 +7,11 @@
     clippy::indexing_slicing
 )]
 
-use bodyschema::config::Problem;
-use bodyschema::robot::IdentifyReport;
 use bodyschema_core::identify::Strategy;
 use bodyschema_core::kinematics::Model;
 use bodyschema_core::space::ModelSpace;
+use bodyschema_host::config::Problem;
+use bodyschema_host::robot::IdentifyReport;
 use bodyschema_tests::{options, problem, run_loopback, seeded_truth, sim_options};
 
 fn identify_seeded(problem: &Problem, seed: u64) -> (Model, IdentifyReport) {

@@ -7,7 +7,7 @@
     clippy::indexing_slicing
 )]
 
-use bodyschema::bus::{SocketCan, describe_open_error};
+use bodyschema_host::bus::{SocketCan, describe_open_error};
 use clap::Parser;
 use std::io;
 
@@ -65,7 +65,7 @@ fn a_kernel_without_can_points_to_the_vm_and_the_loopback_bus() {
 #[test]
 fn the_identify_command_reports_the_missing_interface() {
     let config = format!("{}/../configs/arm4-order.toml", env!("CARGO_MANIFEST_DIR"));
-    let cli = bodyschema::cli::Cli::try_parse_from([
+    let cli = bodyschema::Cli::try_parse_from([
         "bodyschema",
         "identify",
         "--iface",

@@ -7,9 +7,9 @@
     clippy::indexing_slicing
 )]
 
-use bodyschema::config::{Problem, StrategyName};
-use bodyschema::simulate::{Summary, run_trials};
 use bodyschema_core::identify::{StopReason, StopRule, Strategy};
+use bodyschema_host::config::{Problem, StrategyName};
+use bodyschema_host::simulate::{Summary, run_trials};
 
 fn problem(name: &str) -> Problem {
     let path = format!("{}/../configs/{name}", env!("CARGO_MANIFEST_DIR"));

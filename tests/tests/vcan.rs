@@ -8,8 +8,8 @@
     clippy::indexing_slicing
 )]
 
-use bodyschema::bus::SocketCan;
-use bodyschema::robot::identify;
+use bodyschema_host::bus::SocketCan;
+use bodyschema_host::robot::identify;
 use bodyschema_sim::Simulator;
 use bodyschema_tests::{options, problem, seeded_truth, sim_options};
 use std::sync::Arc;

@@ -3,7 +3,6 @@
 
 use crate::bus::timing::{Floor, SpeedFactor};
 use crate::config::Problem;
-use bodyschema_core::kinematics::JointKind;
 use bodyschema_core::wire::{self, ModuleKind, NodeId};
 use std::time::Duration;
 
@@ -58,20 +57,6 @@ pub struct DriverConfig {
     pub tolerance: i32,
 }
 
-/// A joint limit in wire units, rounded inwards (`round_up` for a lower
-/// limit), so that a setpoint clamped to it lies within the `f32` limit.
-/// `None` if it does not fit an `i32`.
-pub fn limit_micro(value: f32, round_up: bool) -> Option<i32> {
-    let scaled = f64::from(value) * wire::POSITION_SCALE;
-    let rounded = if round_up {
-        scaled.ceil()
-    } else {
-        scaled.floor()
-    };
-    (rounded.is_finite() && rounded >= f64::from(i32::MIN) && rounded <= f64::from(i32::MAX))
-        .then_some(rounded as i32)
-}
-
 impl DriverConfig {
     /// From a loaded problem; on error, a message naming the key.
     pub fn new(
@@ -109,8 +94,8 @@ impl DriverConfig {
             let joint = &module.joint;
             let bad_limits =
                 || format!("{name}: joint limits do not fit the wire's i32 micro-units");
-            let lower = limit_micro(joint.lower, true).ok_or_else(bad_limits)?;
-            let upper = limit_micro(joint.upper, false).ok_or_else(bad_limits)?;
+            let lower = wire::lower_limit_to_micro(joint.lower).map_err(|_| bad_limits())?;
+            let upper = wire::upper_limit_to_micro(joint.upper).map_err(|_| bad_limits())?;
             let speed = f64::from(joint.max_velocity) * bus.speed_fraction;
             if speed.is_nan() || speed <= 0.0 {
                 return Err(format!(
@@ -122,10 +107,7 @@ impl DriverConfig {
             modules.push(ModuleSpec {
                 node,
                 name,
-                kind: match joint.kind {
-                    JointKind::Revolute => ModuleKind::Revolute,
-                    JointKind::Prismatic => ModuleKind::Prismatic,
-                },
+                kind: ModuleKind::from(joint.kind),
                 lower,
                 upper,
                 speed,
