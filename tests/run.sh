@@ -14,6 +14,10 @@ rustup target list --installed | grep -qx thumbv7em-none-eabihf || rustup target
 
 echo "== cargo test --workspace"
 cargo test --workspace
+if ip link show vcan0 >/dev/null 2>&1; then
+    echo "== the in-process vcan0 test (vcan0 exists here)"
+    cargo test -p bodyschema-tests --test vcan -- --ignored
+fi
 
 echo "== core for thumbv7em-none-eabihf"
 cargo build --release -p bodyschema-core --target thumbv7em-none-eabihf

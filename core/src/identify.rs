@@ -831,9 +831,10 @@ mod tests {
     #[test]
     fn finds_the_truth_of_a_small_problem() {
         let params = params();
-        let mut found = 0;
+        let mut truths = Vec::new();
         for seed in 0..4 {
             let truth = truth(seed);
+            truths.push(truth);
             let run = run(params, seed, truth, true);
             assert_iteration_ends(&run, &params);
             let outcome = &run.outcome;
@@ -847,9 +848,10 @@ mod tests {
             assert!(outcome.iterations <= params.max_iterations);
             assert!(outcome.collisions > 0 && outcome.collisions < outcome.tests);
             assert!(outcome.models_examined <= 24);
-            found += 1;
         }
-        assert_eq!(found, 4);
+        // The seeds cover more than one truth, so the test is not one case
+        // four times.
+        assert!(truths.iter().any(|t| *t != truths[0]), "{truths:?}");
     }
 
     #[test]

@@ -1,6 +1,7 @@
-//! Host ↔ simulator over a real SocketCAN vcan0, in this process, where the
-//! kernel has it (skipped, with a note, where it does not: the VM script
-//! tests/vcan-identify.sh covers those machines).
+//! Host ↔ simulator over a real SocketCAN vcan0, in this process. Ignored
+//! by default, because most kernels (and containers) have no vcan0; the
+//! test command runs it with `--ignored` where vcan0 exists, and the VM
+//! script tests/vcan-identify.sh covers the other machines.
 #![allow(
     clippy::panic,
     clippy::unwrap_used,
@@ -17,12 +18,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 #[test]
+#[ignore = "needs a vcan0 interface (or BODYSCHEMA_VCAN); run with --ignored where it exists"]
 fn arm4_order_is_identified_over_vcan0() {
     let iface = std::env::var("BODYSCHEMA_VCAN").unwrap_or_else(|_| "vcan0".into());
-    let (Ok(mut sim_bus), Ok(host_bus)) = (SocketCan::open(&iface), SocketCan::open(&iface)) else {
-        println!("skipped: no {iface} here (the VM test tests/vcan-identify.sh covers it)");
-        return;
-    };
+    let open = || SocketCan::open(&iface).unwrap_or_else(|e| panic!("{e}"));
+    let (mut sim_bus, host_bus) = (open(), open());
     let problem = problem("arm4-order.toml");
     let truth = seeded_truth(&problem, 1);
     let mut sim = Simulator::new(&problem, truth, &sim_options(1), Instant::now()).unwrap();
