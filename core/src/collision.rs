@@ -15,11 +15,38 @@ use crate::kinematics::{JointMotions, Model, PosedCapsule, PosedRobot, Robot, po
 use crate::world::{Shape, World};
 use nalgebra::Matrix3;
 
+/// What a posed robot touches first: a link and an obstacle, or two links.
+/// Links are named by arm and chain position within the arm.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Contact {
+    /// The link at `(arm, position)` touches obstacle `obstacle` of the
+    /// world.
+    World {
+        arm: u8,
+        position: u8,
+        obstacle: usize,
+    },
+    /// Two links of the robot touch.
+    Links { a: (u8, u8), b: (u8, u8) },
+}
+
 /// Whether the posed robot touches an obstacle or itself.
 pub fn collides(robot: &Robot, world: &World, posed: &PosedRobot) -> bool {
+    first_contact(robot, world, posed).is_some()
+}
+
+/// The first contact of the posed robot found: links against obstacles,
+/// then links against links.
+pub fn first_contact(robot: &Robot, world: &World, posed: &PosedRobot) -> Option<Contact> {
     let links = posed.capsules.as_slice();
-    if links.iter().any(|link| touches_world(world, link)) {
-        return true;
+    for link in links {
+        if let Some(obstacle) = world.obstacles().iter().position(|o| o.touches(link)) {
+            return Some(Contact::World {
+                arm: link.arm,
+                position: link.position,
+                obstacle,
+            });
+        }
     }
     let skip = robot.neighbour_skip();
     for (i, a) in links.iter().enumerate() {
@@ -28,11 +55,14 @@ pub fn collides(robot: &Robot, world: &World, posed: &PosedRobot) -> bool {
                 continue;
             }
             if capsules_touch(a, b) {
-                return true;
+                return Some(Contact::Links {
+                    a: (a.arm, a.position),
+                    b: (b.arm, b.position),
+                });
             }
         }
     }
-    false
+    None
 }
 
 /// Whether one link capsule touches an obstacle.
@@ -232,6 +262,37 @@ mod tests {
         assert!(!check(&folding(2), &empty(), &[0.0, 2.8, 0.0]));
         // Folded less, they clear each other.
         assert!(!check(&folding(1), &empty(), &[0.0, 1.5, 0.0]));
+    }
+
+    #[test]
+    fn the_first_contact_names_the_link_and_what_it_touches() {
+        let contact = |robot: &Robot, world: &World, values: &[f32]| {
+            let mut scratch = PosedRobot::default();
+            let motions = JointMotions::new(robot, &q(values));
+            pose_robot(robot, &Model::nominal(robot), &motions, &mut scratch);
+            first_contact(robot, world, &scratch)
+        };
+        // Folded: link 2 comes back onto link 0.
+        assert_eq!(
+            contact(&folding(1), &empty(), &[0.0, 2.8, 0.0]),
+            Some(Contact::Links {
+                a: (0, 0),
+                b: (0, 2)
+            })
+        );
+        assert_eq!(contact(&folding(1), &empty(), &[0.0; 3]), None);
+        // A ball around the top of the last link only, second in the world.
+        let far = Shape::Sphere(Sphere::new(Point::new(5.0, 5.0, 5.0), 0.1));
+        let top = Shape::Sphere(Sphere::new(Point::new(0.0, 0.0, 0.7), 0.05));
+        let world = World::new(&[far, top]).unwrap();
+        assert_eq!(
+            contact(&folding(1), &world, &[0.0; 3]),
+            Some(Contact::World {
+                arm: 0,
+                position: 2,
+                obstacle: 1
+            })
+        );
     }
 
     #[test]

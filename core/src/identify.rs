@@ -22,32 +22,15 @@
 //!   identified model's posterior has reached `exact.confidence` (checked
 //!   after every test).
 
-use crate::evolve::{EvolutionParams, EvolutionStats, ModelBank, Population, evolve};
-use crate::exact::{Exact, ExactParams, ExactTest};
+use crate::evolve::{EvolutionStats, ModelBank, Population, evolve};
+use crate::exact::{Exact, ExactTest};
 use crate::kinematics::{JointVector, Model, PosedRobot, Robot};
-use crate::select::{SelectParams, Selection, select_test};
+pub use crate::params::{PaperProblem, Parameter, Params};
+use crate::select::{Selection, select_test};
 use crate::space::ModelSpace;
 use crate::world::World;
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
-
-/// Everything the method needs besides the robot, the world and the space.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Params {
-    /// μ + λ.
-    pub population: usize,
-    pub evolution: EvolutionParams,
-    pub selection: SelectParams,
-    pub tests_per_iteration: u32,
-    pub max_iterations: u32,
-    /// Tests the confident rule needs (0 disables it).
-    pub confirm_tests: u32,
-    pub stop_rule: StopRule,
-    pub strategy: Strategy,
-    /// The exact strategy's parameters (its motions use
-    /// `selection.step_size`).
-    pub exact: ExactParams,
-}
 
 /// How candidates are searched and tests chosen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -90,8 +73,8 @@ pub enum Error {
         needed: usize,
         capacity: usize,
     },
-    /// A parameter is out of range; the name says which.
-    Parameter(&'static str),
+    /// A parameter is out of range.
+    Parameter(Parameter),
     /// The truth or the start is not a model of the space / not a valid
     /// configuration.
     TruthNotInSpace,
@@ -125,7 +108,7 @@ impl core::fmt::Display for Error {
                     "the model bank holds {capacity} models but the run may examine {needed}"
                 )
             }
-            Error::Parameter(name) => write!(f, "parameter out of range: {name}"),
+            Error::Parameter(parameter) => write!(f, "{parameter}"),
             Error::TruthNotInSpace => f.write_str("the true model is not in the model space"),
             Error::StartOutsideLimits => {
                 f.write_str("the start configuration is outside the joint limits")
@@ -254,36 +237,13 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
         seed: u64,
         truth: Option<Model>,
     ) -> Result<Self, Error> {
-        let population = params.population;
-        let per_family = params.evolution.children_per_parent.saturating_add(1);
-        if population == 0 || population > P || !population.is_multiple_of(per_family) {
-            return Err(Error::PopulationSize {
-                population,
-                capacity: P,
-                per_family,
-            });
-        }
-        if population as u64 > space.size() {
-            return Err(Error::PopulationExceedsSpace {
-                population,
-                models: space.size(),
-            });
-        }
-        let children = population - population / per_family;
-        let later = (params.max_iterations.max(1) - 1) as usize;
-        let needed = children.saturating_mul(later).saturating_add(population);
-        if needed > B {
-            return Err(Error::BankTooSmall {
-                needed,
-                capacity: B,
-            });
-        }
+        params.check_capacity(P, B, space.size())?;
         params.check()?;
         if truth.is_some_and(|t| space.rank(&t).is_none()) {
             return Err(Error::TruthNotInSpace);
         }
         if params.stop_rule == StopRule::Truth && truth.is_none() {
-            return Err(Error::Parameter("stop_rule = truth needs a true model"));
+            return Err(Error::Parameter(Parameter::StopRule));
         }
         if !robot.within_limits(&start) {
             return Err(Error::StartOutsideLimits);
@@ -324,7 +284,8 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
 
     /// μ + λ distinct random models (the space holds at least that many).
     fn seed_population(&mut self) {
-        let attempts = self.params.population * self.params.evolution.max_redraws.max(1) as usize;
+        let attempts = (self.params.population)
+            .saturating_mul(self.params.evolution.max_redraws.max(1) as usize);
         for _ in 0..attempts.max(self.params.population) {
             if self.population.len() == self.params.population {
                 break;
@@ -619,58 +580,6 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
     }
 }
 
-impl Params {
-    /// Checks every parameter's range except the population's (which
-    /// depends on the capacity `P`; [`Identifier::new`] checks it). An
-    /// [`Error::Parameter`] message starts with the parameter's name.
-    pub fn check(&self) -> Result<(), Error> {
-        check_ranges(self)
-    }
-}
-
-fn check_ranges(params: &Params) -> Result<(), Error> {
-    use crate::select::{MAX_PATH_CHECKS, MAX_SAMPLES};
-    let s = &params.selection;
-    let e = &params.evolution;
-    let checks: [(bool, &'static str); 10] = [
-        (s.proposals >= 1, "alpha must be at least 1"),
-        (
-            (1..=MAX_SAMPLES).contains(&s.samples),
-            "beta must be between 1 and 8",
-        ),
-        (
-            (1..=params.population).contains(&s.judges),
-            "gamma must be between 1 and the population",
-        ),
-        (
-            s.step_size.is_finite() && s.step_size > 0.0,
-            "step_size must be positive",
-        ),
-        (
-            (1..=MAX_PATH_CHECKS).contains(&s.path_checks),
-            "path_checks must be between 1 and 8",
-        ),
-        (
-            params.tests_per_iteration >= 1,
-            "tests_per_iteration must be at least 1",
-        ),
-        (
-            params.max_iterations >= 1,
-            "max_iterations must be at least 1",
-        ),
-        (e.tournament >= 1, "tournament must be at least 1"),
-        (
-            (0.0..=1.0).contains(&e.seed_probability),
-            "seed_probability must be in [0, 1]",
-        ),
-        (e.max_redraws >= 1, "max_redraws must be at least 1"),
-    ];
-    match checks.iter().find(|(ok, _)| !ok) {
-        Some((_, name)) => Err(Error::Parameter(name)),
-        None => Ok(()),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     #![allow(
@@ -681,8 +590,11 @@ mod tests {
     )]
 
     use super::*;
+    use crate::evolve::EvolutionParams;
+    use crate::exact::ExactParams;
     use crate::kinematics::Axis;
     use crate::plant::{Plant, draw_truth};
+    use crate::select::SelectParams;
     use crate::select::SensorPdf;
     use crate::space::OrderSpace;
     use crate::testing::{self, q};
@@ -940,36 +852,49 @@ mod tests {
                 capacity: 256
             })
         );
-        let parameter = |change: &dyn Fn(&mut Params), name: &str| match with(change) {
-            Some(Error::Parameter(message)) => {
-                assert!(message.contains(name), "{message} should name {name}")
-            }
-            other => panic!("{name}: {other:?}"),
+        let parameter = |change: &dyn Fn(&mut Params), parameter: Parameter| {
+            assert_eq!(
+                with(change),
+                Some(Error::Parameter(parameter)),
+                "{parameter}"
+            )
         };
-        parameter(&|p| p.selection.proposals = 0, "alpha");
+        parameter(&|p| p.selection.proposals = 0, Parameter::Alpha);
+        parameter(
+            &|p| p.selection.proposals = crate::params::MAX_ALPHA + 1,
+            Parameter::Alpha,
+        );
         parameter(
             &|p| p.selection.samples = crate::select::MAX_SAMPLES + 1,
-            "beta",
+            Parameter::Beta,
         );
-        parameter(&|p| p.selection.samples = 0, "beta");
-        parameter(&|p| p.selection.judges = 7, "gamma");
-        parameter(&|p| p.selection.judges = 0, "gamma");
-        parameter(&|p| p.selection.step_size = 0.0, "step_size");
-        parameter(&|p| p.selection.step_size = f32::NAN, "step_size");
-        parameter(&|p| p.selection.path_checks = 0, "path_checks");
+        parameter(&|p| p.selection.samples = 0, Parameter::Beta);
+        parameter(&|p| p.selection.judges = 7, Parameter::Gamma);
+        parameter(&|p| p.selection.judges = 0, Parameter::Gamma);
+        parameter(&|p| p.selection.step_size = 0.0, Parameter::StepSize);
+        parameter(&|p| p.selection.step_size = f32::NAN, Parameter::StepSize);
+        parameter(&|p| p.selection.path_checks = 0, Parameter::PathChecks);
         parameter(
             &|p| p.selection.path_checks = crate::select::MAX_PATH_CHECKS + 1,
-            "path_checks",
+            Parameter::PathChecks,
         );
-        parameter(&|p| p.tests_per_iteration = 0, "tests_per_iteration");
-        parameter(&|p| p.max_iterations = 0, "max_iterations");
-        parameter(&|p| p.evolution.tournament = 0, "tournament");
-        parameter(&|p| p.evolution.seed_probability = 1.5, "seed_probability");
+        parameter(&|p| p.tests_per_iteration = 0, Parameter::TestsPerIteration);
+        parameter(&|p| p.max_iterations = 0, Parameter::MaxIterations);
+        parameter(&|p| p.evolution.tournament = 0, Parameter::Tournament);
+        parameter(
+            &|p| p.evolution.seed_probability = 1.5,
+            Parameter::SeedProbability,
+        );
         parameter(
             &|p| p.evolution.seed_probability = f32::NAN,
-            "seed_probability",
+            Parameter::SeedProbability,
         );
-        parameter(&|p| p.evolution.max_redraws = 0, "max_redraws");
+        parameter(&|p| p.evolution.max_redraws = 0, Parameter::MaxRedraws);
+        parameter(
+            &|p| p.evolution.children_per_parent = 0,
+            Parameter::ChildrenPerParent,
+        );
+        parameter(&|p| p.exact.proposals = 0, Parameter::ExactProposals);
 
         // The truth must be a model of the space.
         let mut turned = model;
@@ -984,10 +909,10 @@ mod tests {
             Some(Error::TruthNotInSpace)
         );
         // The truth rule needs a truth.
-        match new_small(ok, start(), None).err() {
-            Some(Error::Parameter(message)) => assert!(message.contains("stop_rule")),
-            other => panic!("{other:?}"),
-        }
+        assert_eq!(
+            new_small(ok, start(), None).err(),
+            Some(Error::Parameter(Parameter::StopRule))
+        );
         let mut confident = ok;
         confident.stop_rule = StopRule::Confident;
         assert!(new_small(confident, start(), None).is_ok());

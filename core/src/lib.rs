@@ -26,6 +26,7 @@ pub mod exact;
 pub mod geometry;
 pub mod identify;
 pub mod kinematics;
+pub mod params;
 pub mod plant;
 pub mod predict;
 pub mod random;

@@ -18,12 +18,16 @@ use crate::world::World;
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 
+/// The smallest increment between contact checks: finer ones would make a
+/// move of a few radians take millions of checks.
+pub const MIN_INCREMENT: f32 = 1e-4;
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PlantError {
     /// The true model touches something at the start configuration.
     StartInCollision,
     StartOutsideLimits,
-    /// The increment is not a positive finite number.
+    /// The increment is not a finite number of at least [`MIN_INCREMENT`].
     BadIncrement,
 }
 
@@ -34,7 +38,7 @@ impl core::fmt::Display for PlantError {
                 "the true robot is in collision at the start configuration"
             }
             PlantError::StartOutsideLimits => "the start configuration is outside the joint limits",
-            PlantError::BadIncrement => "the plant increment must be a positive number",
+            PlantError::BadIncrement => "the plant increment must be at least 0.0001",
         })
     }
 }
@@ -73,7 +77,7 @@ impl Plant {
         sensor: SensorPdf,
         seed: u64,
     ) -> Result<Plant, PlantError> {
-        if !(increment.is_finite() && increment > 0.0) {
+        if !(increment.is_finite() && increment >= MIN_INCREMENT) {
             return Err(PlantError::BadIncrement);
         }
         if !robot.within_limits(&start) {
@@ -366,9 +370,17 @@ mod tests {
             new(q(&[f32::NAN]), INCREMENT),
             Some(PlantError::StartOutsideLimits)
         );
-        for increment in [0.0, -0.1, f32::NAN, f32::INFINITY] {
+        for increment in [
+            0.0,
+            -0.1,
+            1e-30,
+            MIN_INCREMENT * 0.5,
+            f32::NAN,
+            f32::INFINITY,
+        ] {
             assert_eq!(new(q(&[0.0]), increment), Some(PlantError::BadIncrement));
         }
+        assert_eq!(new(q(&[0.0]), MIN_INCREMENT), None);
         assert_eq!(new(q(&[0.0]), INCREMENT), None);
     }
 

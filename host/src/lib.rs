@@ -3,6 +3,7 @@
 //! `bodyschema-core`; everything here feeds it.
 
 pub mod bus;
+pub mod check;
 pub mod cli;
 pub mod config;
 pub mod experiment;

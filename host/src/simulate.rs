@@ -29,8 +29,11 @@ const TRUTH_ATTEMPTS: u32 = 100_000;
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum TrialError {
-    /// No true model is free at the start configuration.
-    NoFreeTruth,
+    /// No true model is free at the start configuration; what the first
+    /// one drawn touches there.
+    NoFreeTruth {
+        example: String,
+    },
     Identifier(bodyschema_core::identify::Error),
     Plant(bodyschema_core::plant::PlantError),
 }
@@ -38,10 +41,11 @@ pub enum TrialError {
 impl fmt::Display for TrialError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            TrialError::NoFreeTruth => {
+            TrialError::NoFreeTruth { example } => {
                 write!(
                     f,
-                    "no true model drawn in {TRUTH_ATTEMPTS} attempts is free at the start configuration"
+                    "no true model drawn in {TRUTH_ATTEMPTS} attempts is free at the start \
+                     configuration (for example, {example}): change `start` or the obstacles"
                 )
             }
             TrialError::Identifier(e) => write!(f, "identifier: {e}"),
@@ -92,7 +96,15 @@ pub fn trial_truth(problem: &Problem, seed: u64) -> Result<Model, TrialError> {
         &mut rng,
         TRUTH_ATTEMPTS,
     )
-    .ok_or(TrialError::NoFreeTruth)
+    .ok_or_else(|| {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let model = problem.space.random(&mut rng);
+        let example = crate::check::contact_at(setup, &model, &setup.start).map_or_else(
+            || "nothing found".to_string(),
+            |contact| crate::check::describe_contact(setup, &model, &contact),
+        );
+        TrialError::NoFreeTruth { example }
+    })
 }
 
 /// One finished trial.

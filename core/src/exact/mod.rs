@@ -99,34 +99,6 @@ impl ExactParams {
         check_spacing: 0.05,
         patience: 250,
     };
-
-    /// The name of the first parameter out of range.
-    pub fn check(&self) -> Result<(), &'static str> {
-        let checks: [(bool, &'static str); 6] = [
-            (self.proposals >= 1, "proposals must be at least 1"),
-            (
-                (1..=MAX_SAMPLE).contains(&self.sample),
-                "sample must be between 1 and 256",
-            ),
-            (
-                self.flip_probability > 0.0 && self.flip_probability < 0.5,
-                "flip_probability must be in (0, 0.5)",
-            ),
-            (
-                self.confidence > 0.0 && self.confidence < 1.0,
-                "confidence must be in (0, 1)",
-            ),
-            (
-                self.check_spacing.is_finite() && self.check_spacing > 0.0,
-                "check_spacing must be positive",
-            ),
-            (self.patience >= 1, "patience must be at least 1"),
-        ];
-        match checks.iter().find(|(ok, _)| !ok) {
-            Some((_, message)) => Err(message),
-            None => Ok(()),
-        }
-    }
 }
 
 /// One arm's candidates: `scores[offset..offset + size]`.

@@ -1,32 +1,43 @@
 //! `[algorithm]` (the paper's method) and `[exact]` (the exact strategy).
 
 use bodyschema_core::exact::ExactParams;
-use bodyschema_core::identify::Strategy;
+use bodyschema_core::identify::{Error, Parameter, Strategy};
 use serde::Deserialize;
 
-/// The keys of `[algorithm]` the core range-checks.
-pub(super) const ALGORITHM_KEYS: [&str; 10] = [
-    "algorithm.alpha",
-    "algorithm.beta",
-    "algorithm.gamma",
-    "algorithm.step_size",
-    "algorithm.path_checks",
-    "algorithm.tests_per_iteration",
-    "algorithm.max_iterations",
-    "algorithm.tournament",
-    "algorithm.seed_probability",
-    "algorithm.max_redraws",
-];
-
-/// The keys of `[exact]` the core range-checks.
-pub(super) const EXACT_KEYS: [&str; 6] = [
-    "exact.proposals",
-    "exact.sample",
-    "exact.flip_probability",
-    "exact.confidence",
-    "exact.check_spacing",
-    "exact.patience",
-];
+/// The config key of the parameter a core error names.
+pub(super) fn parameter_key(error: &Error) -> &'static str {
+    match error {
+        Error::PopulationSize { .. } | Error::PopulationExceedsSpace { .. } => {
+            "algorithm.population"
+        }
+        Error::BankTooSmall { .. } => "algorithm.max_iterations",
+        Error::Parameter(parameter) => match parameter {
+            Parameter::Population => "algorithm.population",
+            Parameter::ChildrenPerParent => "algorithm.children_per_parent",
+            Parameter::Tournament => "algorithm.tournament",
+            Parameter::SeedProbability => "algorithm.seed_probability",
+            Parameter::MaxRedraws => "algorithm.max_redraws",
+            Parameter::Alpha => "algorithm.alpha",
+            Parameter::Beta => "algorithm.beta",
+            Parameter::Gamma => "algorithm.gamma",
+            Parameter::StepSize => "algorithm.step_size",
+            Parameter::PathChecks => "algorithm.path_checks",
+            Parameter::TestsPerIteration => "algorithm.tests_per_iteration",
+            Parameter::MaxIterations => "algorithm.max_iterations",
+            Parameter::StopRule => "stop_rule",
+            Parameter::ExactProposals => "exact.proposals",
+            Parameter::ExactSample => "exact.sample",
+            Parameter::ExactFlipProbability => "exact.flip_probability",
+            Parameter::ExactConfidence => "exact.confidence",
+            Parameter::ExactCheckSpacing => "exact.check_spacing",
+            Parameter::ExactPatience => "exact.patience",
+        },
+        Error::TruthNotInSpace
+        | Error::StartOutsideLimits
+        | Error::NotMoving
+        | Error::BadReading => "algorithm",
+    }
+}
 
 /// The method's parameters (Table I and Algorithm 1).
 #[derive(Deserialize, Debug, Clone, PartialEq)]

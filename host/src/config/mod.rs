@@ -27,7 +27,7 @@ mod tests;
 
 pub use algorithm::{AlgorithmSection, ExactSection, SensorPdfName, StrategyName};
 pub use bus::BusSection;
-pub use problem::{JointsName, Problem, SimulationSection, SpaceName};
+pub use problem::{JointsName, MAX_TRIALS, Problem, SimulationSection, SpaceName, check_trials};
 pub use robot::{RobotSetup, load_robot_file};
 pub use source::{EMBEDDED, EMBEDDED_PREFIX};
 

@@ -2,17 +2,36 @@
 //! loaded [`Problem`].
 
 use super::ConfigError;
-use super::algorithm::{ALGORITHM_KEYS, AlgorithmSection, EXACT_KEYS, ExactSection, SensorPdfName};
+use super::algorithm::{AlgorithmSection, ExactSection, SensorPdfName, parameter_key};
 use super::bus::BusSection;
 use super::robot::{RobotSetup, load_robot};
-use super::source::{Source, parse_toml};
+use super::source::{Parsed, Source, parse_toml};
+use crate::simulate::{BANK_CAPACITY, POPULATION_CAPACITY};
 use crate::space::AnySpace;
 use bodyschema_core::evolve::EvolutionParams;
 use bodyschema_core::identify::{Params, StopRule};
 use bodyschema_core::kinematics::JointReading;
+use bodyschema_core::plant::MIN_INCREMENT;
 use bodyschema_core::select::{SelectParams, SensorPdf};
+use bodyschema_core::space::ModelSpace;
 use bodyschema_core::space::{AxesSpace, OrderSpace};
 use serde::Deserialize;
+
+/// Most trials one run may make (`simulation.trials`, `--trials`).
+pub const MAX_TRIALS: usize = 100_000;
+/// Largest joint change between two contact checks of the simulated robot.
+const MAX_INCREMENT: f32 = 1.0;
+
+/// `Ok` for a trial count in `1..=MAX_TRIALS`; otherwise what was expected.
+pub fn check_trials(trials: usize) -> Result<(), String> {
+    if (1..=MAX_TRIALS).contains(&trials) {
+        Ok(())
+    } else {
+        Err(format!(
+            "expected between 1 and {MAX_TRIALS} trials, found {trials}"
+        ))
+    }
+}
 
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
@@ -131,18 +150,14 @@ impl Problem {
     /// Loads `spec`: a path, or `embedded:NAME` for a shipped config.
     pub fn load(spec: &str) -> Result<Problem, ConfigError> {
         let source = Source::parse(spec);
-        let file: ProblemFile = parse_toml(&source)?;
+        let parsed: Parsed<ProblemFile> = parse_toml(&source)?;
+        let error = |key: &str, message: String| parsed.error(key, message);
+        let file = &parsed.value;
         let robot_source = source.sibling(&file.robot);
         let mut setup = load_robot(&robot_source)?;
         setup.robot = setup
             .robot
             .with_joint_reading(file.problem.joints.reading());
-        let error = |key: &str, message: String| ConfigError {
-            file: source.name(),
-            line: None,
-            key: key.into(),
-            message,
-        };
         let space = match file.problem.space {
             SpaceName::Order => {
                 if file.problem.known_axes.is_some() {
@@ -171,22 +186,26 @@ impl Problem {
             space_name: file.problem.space,
             joints: file.problem.joints,
             space,
-            algorithm: file.algorithm,
-            exact: file.exact,
-            simulation: file.simulation,
-            bus: file.bus,
+            algorithm: file.algorithm.clone(),
+            exact: file.exact.clone(),
+            simulation: file.simulation.clone(),
+            bus: file.bus.clone(),
         };
         problem
             .params(StopRule::Truth)
             .map_err(|(key, message)| error(key, message))?;
-        if !(problem.simulation.plant_increment.is_finite()
-            && problem.simulation.plant_increment > 0.0)
-        {
+        let increment = problem.simulation.plant_increment;
+        if !(increment.is_finite() && (MIN_INCREMENT..=MAX_INCREMENT).contains(&increment)) {
             return Err(error(
                 "simulation.plant_increment",
-                "expected a positive number".into(),
+                format!(
+                    "expected a joint change in [{MIN_INCREMENT}, {MAX_INCREMENT}] between \
+                     contact checks, found {increment}"
+                ),
             ));
         }
+        check_trials(problem.simulation.trials)
+            .map_err(|message| error("simulation.trials", message))?;
         problem
             .bus
             .validate(problem.setup.robot.module_count())
@@ -195,67 +214,43 @@ impl Problem {
     }
 
     /// The core parameters, with Table I's derived values for what the file
-    /// omits. On error: the offending key and what was expected.
+    /// omits, checked against the core's ranges and the host identifier's
+    /// capacities. On error: the offending key and what was expected.
     pub fn params(&self, stop_rule: StopRule) -> Result<Params, (&'static str, String)> {
         let a = &self.algorithm;
-        let per_family = a.children_per_parent + 1;
-        if a.population == 0 || !a.population.is_multiple_of(per_family) {
-            return Err((
-                "algorithm.population",
-                format!(
-                    "expected a positive multiple of {per_family} (1 + children_per_parent), found {}",
-                    a.population
-                ),
-            ));
-        }
-        let gamma = a.gamma.unwrap_or((a.population / 3).max(1));
         let params = Params {
             population: a.population,
             evolution: EvolutionParams {
                 children_per_parent: a.children_per_parent,
-                tournament: a.tournament.unwrap_or(a.population),
+                tournament: a
+                    .tournament
+                    .unwrap_or(Params::table1_tournament(a.population)),
                 seed_probability: a.seed_probability,
                 max_redraws: a.max_redraws,
             },
             selection: SelectParams {
                 proposals: a.alpha,
                 samples: a.beta,
-                judges: gamma,
+                judges: a.gamma.unwrap_or(Params::table1_gamma(a.population)),
                 step_size: a.step_size,
                 sensor: self.sensor_pdf(),
                 path_checks: a.path_checks,
             },
             tests_per_iteration: a.tests_per_iteration,
             max_iterations: a.max_iterations,
-            confirm_tests: a.confirm_tests.unwrap_or(3 * a.tests_per_iteration),
+            confirm_tests: a
+                .confirm_tests
+                .unwrap_or(Params::default_confirm_tests(a.tests_per_iteration)),
             stop_rule,
             strategy: a.strategy.core(),
             exact: self.exact.params(),
         };
-        params.exact.check().map_err(|message| {
-            let name = message.split(' ').next().unwrap_or_default();
-            let key = EXACT_KEYS
-                .iter()
-                .find(|key| key.trim_start_matches("exact.") == name)
-                .copied()
-                .unwrap_or("exact");
-            (key, message.to_string())
-        })?;
-        // The core checks the ranges; its messages start with the name.
-        params.check().map_err(|e| {
-            let message = match e {
-                bodyschema_core::identify::Error::Parameter(message) => message,
-                _ => "out of range",
-            };
-            let key = ALGORITHM_KEYS
-                .iter()
-                .find(|key| {
-                    message.starts_with(&format!("{} ", key.trim_start_matches("algorithm.")))
-                })
-                .copied()
-                .unwrap_or("algorithm");
-            (key, message.to_string())
-        })?;
+        params
+            .check()
+            .and_then(|()| {
+                params.check_capacity(POPULATION_CAPACITY, BANK_CAPACITY, self.space.size())
+            })
+            .map_err(|e| (parameter_key(&e), e.to_string()))?;
         Ok(params)
     }
 

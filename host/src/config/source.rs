@@ -39,6 +39,8 @@ pub const EMBEDDED_PREFIX: &str = "embedded:";
 pub(super) enum Source {
     File(PathBuf),
     Embedded(&'static str),
+    /// `embedded:NAME` with a name that is not shipped.
+    UnknownEmbedded(String),
 }
 
 impl Source {
@@ -46,7 +48,7 @@ impl Source {
         match spec.strip_prefix(EMBEDDED_PREFIX) {
             Some(name) => match EMBEDDED.iter().find(|(n, _)| *n == name) {
                 Some((n, _)) => Source::Embedded(n),
-                None => Source::File(PathBuf::from(spec)),
+                None => Source::UnknownEmbedded(name.to_string()),
             },
             None => Source::File(PathBuf::from(spec)),
         }
@@ -56,22 +58,32 @@ impl Source {
         match self {
             Source::File(path) => path.display().to_string(),
             Source::Embedded(name) => format!("{EMBEDDED_PREFIX}{name}"),
+            Source::UnknownEmbedded(name) => format!("{EMBEDDED_PREFIX}{name}"),
         }
     }
 
     fn read(&self) -> Result<String, ConfigError> {
+        let error = |message: String| ConfigError {
+            file: self.name(),
+            line: None,
+            key: String::new(),
+            message,
+        };
         match self {
-            Source::File(path) => std::fs::read_to_string(path).map_err(|e| ConfigError {
-                file: self.name(),
-                line: None,
-                key: String::new(),
-                message: format!("cannot read the file: {e}"),
-            }),
+            Source::File(path) => std::fs::read_to_string(path)
+                .map_err(|e| error(format!("cannot read the file: {e}"))),
             Source::Embedded(name) => Ok(EMBEDDED
                 .iter()
                 .find(|(n, _)| n == name)
                 .map(|(_, text)| text.to_string())
                 .unwrap_or_default()),
+            Source::UnknownEmbedded(_) => {
+                let names: Vec<&str> = EMBEDDED.iter().map(|(n, _)| *n).collect();
+                Err(error(format!(
+                    "no such embedded config; the shipped ones are {}",
+                    names.join(", ")
+                )))
+            }
         }
     }
 
@@ -79,21 +91,47 @@ impl Source {
     pub(super) fn sibling(&self, name: &str) -> Source {
         match self {
             Source::File(path) => Source::File(path.parent().unwrap_or(Path::new(".")).join(name)),
-            Source::Embedded(_) => Source::parse(&format!("{EMBEDDED_PREFIX}{name}")),
+            Source::Embedded(_) | Source::UnknownEmbedded(_) => {
+                Source::parse(&format!("{EMBEDDED_PREFIX}{name}"))
+            }
         }
     }
 }
 
-pub(super) fn parse_toml<T: for<'de> Deserialize<'de>>(source: &Source) -> Result<T, ConfigError> {
+/// A parsed file: its structure, and its text for the line of a key.
+#[derive(Debug)]
+pub(super) struct Parsed<T> {
+    pub(super) value: T,
+    file: String,
+    text: String,
+}
+
+impl<T> Parsed<T> {
+    /// An error at `key` (dotted, `arm[0].module[2].next.xyz`) of this
+    /// file, on the line of the key where the file has it.
+    pub(super) fn error(&self, key: impl Into<String>, message: impl Into<String>) -> ConfigError {
+        let key = key.into();
+        ConfigError {
+            file: self.file.clone(),
+            line: line_of_key(&self.text, &key),
+            key,
+            message: message.into(),
+        }
+    }
+}
+
+pub(super) fn parse_toml<T: for<'de> Deserialize<'de>>(
+    source: &Source,
+) -> Result<Parsed<T>, ConfigError> {
     let text = source.read()?;
-    let line_of = |offset: usize| text.get(..offset).map(|t| t.matches('\n').count() + 1);
+    let line_of = |offset: usize| line_of_offset(&text, offset);
     let deserializer = toml::de::Deserializer::parse(&text).map_err(|e| ConfigError {
         file: source.name(),
         line: e.span().and_then(|s| line_of(s.start)),
         key: String::new(),
         message: e.message().to_string(),
     })?;
-    serde_path_to_error::deserialize(deserializer).map_err(|e| {
+    let value = serde_path_to_error::deserialize(deserializer).map_err(|e| {
         let key = e.path().to_string();
         let inner = e.into_inner();
         ConfigError {
@@ -102,5 +140,47 @@ pub(super) fn parse_toml<T: for<'de> Deserialize<'de>>(source: &Source) -> Resul
             key: if key == "." { String::new() } else { key },
             message: inner.message().to_string(),
         }
+    })?;
+    Ok(Parsed {
+        value,
+        file: source.name(),
+        text,
     })
+}
+
+fn line_of_offset(text: &str, offset: usize) -> Option<usize> {
+    text.get(..offset).map(|t| t.matches('\n').count() + 1)
+}
+
+/// The line of the value at a dotted key (`arm[0].module[2].next.xyz`), or
+/// of the deepest part of the key the text has.
+fn line_of_key(text: &str, key: &str) -> Option<usize> {
+    use toml::de::{DeTable, DeValue};
+    let document = DeTable::parse(text).ok()?;
+    let mut table = document.get_ref();
+    let mut span = None;
+    for segment in key.split('.').filter(|s| !s.is_empty()) {
+        let mut parts = segment.split('[');
+        let name = parts.next().unwrap_or_default();
+        let Some((_, mut value)) = table.iter().find(|(k, _)| k.get_ref().as_ref() == name) else {
+            break;
+        };
+        span = Some(value.span());
+        for index in parts {
+            let index: Option<usize> = index.trim_end_matches(']').parse().ok();
+            match (value.get_ref(), index) {
+                (DeValue::Array(items), Some(i)) => match items.get(i) {
+                    Some(item) => value = item,
+                    None => break,
+                },
+                _ => break,
+            }
+            span = Some(value.span());
+        }
+        match value.get_ref() {
+            DeValue::Table(inner) => table = inner,
+            _ => break,
+        }
+    }
+    span.and_then(|s| line_of_offset(text, s.start))
 }

@@ -171,3 +171,267 @@ fn a_missing_file_says_so() {
     );
     assert!(error.file.ends_with("nothere.toml"), "{error}");
 }
+
+/// The robot file's text with one replacement, which must apply.
+fn robot_with(from: &str, to: &str) -> String {
+    let robot = embedded("arm4.toml");
+    assert!(robot.contains(from), "{from}");
+    robot.replacen(from, to, 1)
+}
+
+/// The line of the first line of `text` containing `needle`.
+fn line_of(text: &str, needle: &str) -> usize {
+    text.lines().position(|l| l.contains(needle)).unwrap() + 1
+}
+
+#[test]
+fn non_finite_and_absurd_numbers_name_the_key_that_holds_them() {
+    let cases: [(&str, &str, &str); 16] = [
+        (
+            "xyz = [0.069, 0.0, 0.27035]",
+            "xyz = [0.069, nan, 0.27035]",
+            "arm[0].module[0].next.xyz",
+        ),
+        (
+            "rpy = [-1.570796, 0.0, 0.0]",
+            "rpy = [-1.570796, inf, 0.0]",
+            "arm[0].module[0].next.rpy",
+        ),
+        (
+            "xyz = [0.064027, 0.259027, 0.129626]",
+            "xyz = [1e30, 0.259027, 0.129626]",
+            "arm[0].mount.xyz",
+        ),
+        (
+            "a = [0.0, 0.0, 0.096]",
+            "a = [0.0, 0.0, -inf]",
+            "arm[0].module[0].capsules[0].a",
+        ),
+        (
+            "b = [0.050, 0.126, 0.127]",
+            "b = [0.050, 1e30, 0.127]",
+            "arm[0].module[0].capsules[1].b",
+        ),
+        (
+            "radius = 0.098",
+            "radius = nan",
+            "arm[0].module[0].capsules[0].radius",
+        ),
+        (
+            "min = [-0.218, -0.10, -0.0615]",
+            "min = [-0.218, nan, -0.0615]",
+            "obstacle[0].box.min",
+        ),
+        (
+            "max = [1.20, 0.80, 0.05]",
+            "max = [1.20, 0.80, 1e30]",
+            "obstacle[2].box.max",
+        ),
+        (
+            "center = [0.04, 0.0, 0.75]",
+            "center = [0.04, inf, 0.75]",
+            "obstacle[1].sphere.center",
+        ),
+        (
+            "offset = -0.85",
+            "offset = nan",
+            "obstacle[3].half_space.offset",
+        ),
+        (
+            "normal = [0.0, -1.0, 0.0]",
+            "normal = [0.0, -inf, 0.0]",
+            "obstacle[3].half_space.normal",
+        ),
+        (
+            "lower = -1.70168",
+            "lower = -inf",
+            "arm[0].module[0].joint.lower",
+        ),
+        (
+            "upper = 2.618",
+            "upper = 1e30",
+            "arm[0].module[3].joint.upper",
+        ),
+        (
+            "velocity = 1.5 }\nnext = { xyz = [0.102",
+            "velocity = nan }\nnext = { xyz = [0.102",
+            "arm[0].module[1].joint.velocity",
+        ),
+        (
+            "velocity = 1.5 }\nnext = { xyz = [0.069, 0.0, 0.26242]",
+            "velocity = 1.5, accuracy = inf }\nnext = { xyz = [0.069, 0.0, 0.26242]",
+            "arm[0].module[2].joint.accuracy",
+        ),
+        ("accuracy = 0.0087", "accuracy = nan", "defaults.accuracy"),
+    ];
+    for (i, (from, to, key)) in cases.iter().enumerate() {
+        let robot = robot_with(from, to);
+        let error = load_error(&format!("number-{i}"), &shipped_problem(), Some(&robot));
+        assert!(error.file.ends_with("robot.toml"), "{to}: {error}");
+        assert_eq!(error.key, *key, "{to}: {error}");
+        let needle = to.lines().next().unwrap();
+        assert_eq!(error.line, Some(line_of(&robot, needle)), "{to}: {error}");
+        assert!(error.message.starts_with("expected"), "{to}: {error}");
+    }
+}
+
+#[test]
+fn arrays_of_three_refuse_extra_values() {
+    for (from, to, key) in [
+        (
+            "xyz = [0.069, 0.0, 0.27035]",
+            "xyz = [0.069, 0.0, 0.27035, 1.0]",
+            "arm[0].module[0].next.xyz",
+        ),
+        (
+            "center = [0.04, 0.0, 0.75]",
+            "center = [0.04, 0.0]",
+            "obstacle[1].sphere.center",
+        ),
+    ] {
+        let robot = robot_with(from, to);
+        let error = load_error("triple", &shipped_problem(), Some(&robot));
+        assert_eq!(error.key, key, "{error}");
+        assert_eq!(error.line, Some(line_of(&robot, to)), "{error}");
+        assert!(
+            error.message.contains("expected 3 values, found"),
+            "{error}"
+        );
+    }
+}
+
+#[test]
+fn duplicate_names_are_refused() {
+    let robot = robot_with("name = \"left_e0\"", "name = \"left_s1\"");
+    let error = load_error("duplicate-module", &shipped_problem(), Some(&robot));
+    assert_eq!(error.key, "arm[0].module[2].name", "{error}");
+    assert!(error.message.contains("arm[0].module[1]"), "{error}");
+
+    let robot = robot_with("name = \"head\"", "name = \"torso\"");
+    let error = load_error("duplicate-obstacle", &shipped_problem(), Some(&robot));
+    assert_eq!(error.key, "obstacle[1].name", "{error}");
+
+    let twin = embedded("baxter.toml").replacen("name = \"right\"", "name = \"left\"", 1);
+    let problem = shipped_problem().replace("robot.toml", "twin.toml");
+    let path = write("duplicate-arm", &problem, None);
+    std::fs::write(path.parent().unwrap().join("twin.toml"), &twin).unwrap();
+    let error = Problem::load(path.to_str().unwrap()).unwrap_err();
+    assert_eq!(error.key, "arm[1].name", "{error}");
+    assert!(error.message.contains("arm[0]"), "{error}");
+}
+
+#[test]
+fn parameters_that_would_run_for_ever_are_refused_with_their_bound() {
+    let cases = [
+        ("alpha = 5", "alpha = 1000000000", "algorithm.alpha", "1024"),
+        (
+            "tests_per_iteration = 10",
+            "tests_per_iteration = 4000000000",
+            "algorithm.tests_per_iteration",
+            "100000",
+        ),
+        (
+            "max_iterations = 10",
+            "max_iterations = 100000",
+            "algorithm.max_iterations",
+            "100000",
+        ),
+        (
+            "max_redraws = 100",
+            "max_redraws = 4000000000",
+            "algorithm.max_redraws",
+            "100000",
+        ),
+        (
+            "plant_increment = 0.01",
+            "plant_increment = 1e-30",
+            "simulation.plant_increment",
+            "0.0001",
+        ),
+        (
+            "children_per_parent = 5",
+            "children_per_parent = 9223372036854775807",
+            "algorithm.population",
+            "multiple of",
+        ),
+        (
+            "trials = 50",
+            "trials = 0",
+            "simulation.trials",
+            "between 1 and",
+        ),
+        (
+            "trials = 50",
+            "trials = 1000000000000",
+            "simulation.trials",
+            "100000",
+        ),
+    ];
+    for (i, (from, to, key, bound)) in cases.iter().enumerate() {
+        let problem = shipped_problem();
+        assert!(problem.contains(from), "{from}");
+        let problem = problem.replacen(from, to, 1);
+        let error = load_error(&format!("hang-{i}"), &problem, None);
+        assert!(error.file.ends_with("problem.toml"), "{to}: {error}");
+        assert_eq!(error.key, *key, "{to}: {error}");
+        assert!(error.message.contains(bound), "{to}: {error}");
+        let name = key.rsplit('.').next().unwrap();
+        assert_eq!(
+            error.line,
+            Some(line_of(&problem, &format!("{name} ="))),
+            "{to}: {error}"
+        );
+    }
+}
+
+#[test]
+fn capacities_are_checked_at_load_and_name_their_key() {
+    // Above the host's population capacity.
+    let problem = shipped_problem()
+        .replace("population = 6", "population = 300")
+        .replace("children_per_parent = 5", "children_per_parent = 2");
+    let error = load_error("capacity", &problem, None);
+    assert_eq!(error.key, "algorithm.population", "{error}");
+    assert!(error.message.contains("256"), "{error}");
+    // Larger than the 4! = 24 models of the space.
+    let problem = shipped_problem()
+        .replace("population = 6", "population = 30")
+        .replace("children_per_parent = 5", "children_per_parent = 2");
+    let error = load_error("space", &problem, None);
+    assert_eq!(error.key, "algorithm.population", "{error}");
+    assert!(error.message.contains("24 models"), "{error}");
+    // A bank that could fill: 90 + 75 × 999 models.
+    let problem = shipped_problem()
+        .replace("population = 6", "population = 90")
+        .replace("max_iterations = 10", "max_iterations = 1000");
+    let path = write("bank", &problem, Some(embedded("baxter.toml")));
+    let error = Problem::load(path.to_str().unwrap()).unwrap_err();
+    assert_eq!(error.key, "algorithm.max_iterations", "{error}");
+    assert!(error.message.contains("model bank holds 16384"), "{error}");
+}
+
+#[test]
+fn an_unknown_embedded_name_lists_the_shipped_ones() {
+    let error = Problem::load("embedded:baxter-ordre.toml").unwrap_err();
+    assert_eq!(error.file, "embedded:baxter-ordre.toml");
+    assert!(error.message.contains("no such embedded config"), "{error}");
+    for (name, _) in EMBEDDED {
+        assert!(error.message.contains(name), "{error}");
+    }
+}
+
+#[test]
+fn every_problem_file_in_configs_loads() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs");
+    let mut loaded = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let name = path.file_name().unwrap().to_str().unwrap().to_string();
+        if name.ends_with("-order.toml") || name.ends_with("-axes.toml") {
+            let problem = Problem::load(path.to_str().unwrap()).unwrap_or_else(|e| panic!("{e}"));
+            assert!(problem.params(StopRule::Truth).is_ok(), "{name}");
+            loaded += 1;
+        }
+    }
+    assert!(loaded >= 12, "{loaded} problem files");
+}
