@@ -5,6 +5,7 @@
 //! `bodyschema` crate (`cli/`).
 
 pub mod bus;
+pub mod check;
 pub mod config;
 pub mod experiment;
 pub mod identifier;
