@@ -156,7 +156,10 @@ impl Simulator {
         }
         let modules = setup.robot.module_count();
         bus.validate(modules)
-            .map_err(|(key, message)| format!("{}: key `{key}`: {message}", problem.source))?;
+            .map_err(|(key, message)| match options.rate {
+                Some(rate) if key == "bus.control_rate" => format!("--rate {rate}: {message}"),
+                _ => format!("{}: key `{key}`: {message}", problem.source),
+            })?;
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(options.seed ^ 0x5eed_e4c0_de00_0000);
         let mut nodes = Vec::with_capacity(modules);
         for ((index, module), raw) in setup

@@ -8,6 +8,7 @@ pub mod cli;
 pub mod config;
 pub mod experiment;
 pub mod log;
+pub mod output;
 pub mod plot;
 pub mod robot;
 pub mod simulate;

@@ -1,5 +1,6 @@
 //! What a user sees when SocketCAN is not there: the interface missing
-//! (os error 19) or the kernel without CAN (os error 97).
+//! (os error 19) or the kernel without CAN (os error 97), and that the
+//! `ip link` advice is given only where creating the interface can work.
 #![allow(
     clippy::panic,
     clippy::unwrap_used,
@@ -7,54 +8,56 @@
     clippy::indexing_slicing
 )]
 
-use bodyschema::bus::{SocketCan, describe_open_error};
+use bodyschema::bus::{SocketCan, describe_open_error, kernel_has_can};
 use clap::Parser;
 use std::io;
 
-#[test]
-fn a_missing_interface_says_how_to_create_it() {
-    let error = SocketCan::open("bsnocan0").expect_err("bsnocan0 exists?");
-    let message = error.to_string();
-    println!("{message}");
-    assert!(
-        message.starts_with("CAN interface bsnocan0 not found (os error 19)"),
-        "{message}"
-    );
-    assert!(
-        message.contains("ip link add dev bsnocan0 type vcan && ip link set up bsnocan0"),
-        "{message}"
-    );
-    assert!(message.contains("tests/vcan-identify.sh"), "{message}");
-}
-
-/// This machine's kernel has no CAN: opening vcan0 fails at the interface
-/// lookup with os error 19. Where vcan0 exists, there is nothing to check.
-#[test]
-fn opening_vcan0_here_fails_with_a_message_or_works() {
-    match SocketCan::open("vcan0") {
-        Ok(_) => println!("vcan0 exists here"),
-        Err(e) => {
-            let message = e.to_string();
-            assert!(
-                message.contains("os error 19") || message.contains("os error 97"),
-                "{message}"
-            );
-        }
+/// The start of the message for a missing `iface` on this machine's
+/// kernel: with CAN, how to create the interface; without, that the kernel
+/// has none.
+fn expected_start(iface: &str) -> String {
+    if kernel_has_can() {
+        format!("CAN interface {iface} not found (os error 19)")
+    } else {
+        format!("cannot open {iface}: this kernel has no CAN support")
     }
 }
 
 #[test]
-fn a_kernel_without_can_points_to_the_vm_and_the_loopback_bus() {
-    let error = io::Error::from_raw_os_error(97);
-    let message = describe_open_error("vcan0", &error);
+fn a_missing_interface_says_what_to_do_on_this_kernel() {
+    let error = SocketCan::open("bsnocan0").expect_err("bsnocan0 exists?");
+    let message = error.to_string();
+    println!("kernel has CAN: {}; {message}", kernel_has_can());
     assert!(
-        message.contains(
-            "this kernel has no CAN support (socket(AF_CAN) fails with EAFNOSUPPORT, os error 97)"
-        ),
+        message.starts_with(&expected_start("bsnocan0")),
         "{message}"
     );
+    assert_eq!(message.contains("ip link"), kernel_has_can(), "{message}");
     assert!(message.contains("tests/vcan-identify.sh"), "{message}");
-    assert!(message.contains("loopback"), "{message}");
+}
+
+#[test]
+fn only_a_missing_interface_gets_the_ip_link_advice() {
+    let missing = describe_open_error("vcan0", &io::Error::from_raw_os_error(19));
+    assert!(
+        missing.starts_with("CAN interface vcan0 not found (os error 19)"),
+        "{missing}"
+    );
+    assert!(
+        missing.contains("ip link add dev vcan0 type vcan && ip link set up vcan0"),
+        "{missing}"
+    );
+    let no_can = describe_open_error("vcan0", &io::Error::from_raw_os_error(97));
+    assert!(
+        no_can.contains(
+            "this kernel has no CAN support (socket(AF_CAN) fails with EAFNOSUPPORT, os error 97)"
+        ),
+        "{no_can}"
+    );
+    assert!(!no_can.contains("ip link"), "{no_can}");
+    assert!(no_can.contains("modprobe can_raw vcan"), "{no_can}");
+    assert!(no_can.contains("tests/vcan-identify.sh"), "{no_can}");
+    assert!(no_can.contains("loopback"), "{no_can}");
     let other = describe_open_error("can0", &io::Error::from_raw_os_error(1));
     assert!(
         other.starts_with("cannot open CAN interface can0: "),
@@ -75,8 +78,5 @@ fn the_identify_command_reports_the_missing_interface() {
     ])
     .unwrap();
     let message = cli.run().expect_err("identify without a bus").to_string();
-    assert!(
-        message.contains("CAN interface bsnocan0 not found (os error 19)"),
-        "{message}"
-    );
+    assert!(message.contains(&expected_start("bsnocan0")), "{message}");
 }

@@ -21,7 +21,7 @@ mod loopback;
 mod socketcan;
 pub mod timing;
 
-pub use self::socketcan::{SocketCan, describe_open_error};
+pub use self::socketcan::{SocketCan, describe_open_error, kernel_has_can};
 pub use loopback::{LoopbackBus, LoopbackEndpoint};
 
 use embedded_can::{ExtendedId, Id, StandardId};

@@ -3,7 +3,11 @@
 //! Opening maps the two errors a user meets first to a message that says
 //! what to do: os error 19 (ENODEV, no such interface) and os error 97
 //! (EAFNOSUPPORT, a kernel without CAN). The `io::ErrorKind` of both is
-//! `Uncategorized`, so the mapping is by `raw_os_error()`.
+//! `Uncategorized`, so the mapping is by `raw_os_error()`. The interface is
+//! looked up before the socket is made, so a kernel without CAN first
+//! reports a missing interface: opening then asks the kernel for a CAN
+//! socket bound to no interface, and gives the `ip link` advice only if
+//! that works.
 
 use super::{Bus, BusError, Frame};
 use socketcan::{CanSocket, EmbeddedFrame, Socket};
@@ -38,20 +42,40 @@ pub fn describe_open_error(iface: &str, error: &io::Error) -> String {
         ),
         Some(EAFNOSUPPORT) => format!(
             "cannot open {iface}: this kernel has no CAN support (socket(AF_CAN) fails with \
-             EAFNOSUPPORT, os error 97): run the VM test {VM_SCRIPT}, which boots a kernel \
-             with vcan in qemu, or use the in-process loopback bus (the integration tests do)"
+             EAFNOSUPPORT, os error 97), so no CAN interface can be created here: on a Linux \
+             machine whose kernel ships CAN, load it as root (`modprobe can_raw vcan`); in a \
+             container or on a kernel built without CAN, run the VM test {VM_SCRIPT}, which \
+             boots a kernel with vcan in qemu, or use the in-process loopback bus (the \
+             integration tests do)"
         ),
         _ => format!("cannot open CAN interface {iface}: {error}"),
     }
 }
 
+/// Whether the kernel makes CAN sockets: `false` only when it refuses
+/// with EAFNOSUPPORT (a socket bound to no interface needs none to exist).
+pub fn kernel_has_can() -> bool {
+    match CanSocket::open_iface(0) {
+        Ok(_) => true,
+        Err(e) => e.raw_os_error() != Some(EAFNOSUPPORT),
+    }
+}
+
 impl SocketCan {
-    /// Opens `iface`; errors carry [`describe_open_error`]'s message.
+    /// Opens `iface`; errors carry [`describe_open_error`]'s message, for
+    /// a kernel without CAN even when the interface lookup fails first.
     pub fn open(iface: &str) -> Result<SocketCan, BusError> {
-        let open_error = |source: io::Error| BusError::Open {
-            iface: iface.to_string(),
-            message: describe_open_error(iface, &source),
-            source,
+        let open_error = |source: io::Error| {
+            let source = if source.raw_os_error() == Some(ENODEV) && !kernel_has_can() {
+                io::Error::from_raw_os_error(EAFNOSUPPORT)
+            } else {
+                source
+            };
+            BusError::Open {
+                iface: iface.to_string(),
+                message: describe_open_error(iface, &source),
+                source,
+            }
         };
         let socket = CanSocket::open(iface).map_err(open_error)?;
         Ok(SocketCan {

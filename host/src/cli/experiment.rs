@@ -1,6 +1,7 @@
 use super::{CliError, progress_bar, thread_pool};
-use crate::config::{SpaceName, StrategyName};
+use crate::config::{SpaceName, StrategyName, check_trials};
 use crate::experiment::{Machine, Report, RowSpec, Spec, report, run_row};
+use crate::output::check_dir;
 use clap::Subcommand;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -72,9 +73,8 @@ fn table(args: RunArgs) -> Result<(), CliError> {
         }
     }
     let trials = args.trials.unwrap_or(spec.table1.trials);
-    if trials == 0 {
-        return Err("--trials: expected at least 1".into());
-    }
+    check_trials(trials).map_err(|message| format!("--trials {trials}: {message}"))?;
+    check_dir("--out", &args.out)?;
     let seed = args.seed.unwrap_or(spec.seed);
     // Every row's problem loads before the first trial runs.
     for row in &spec.rows {

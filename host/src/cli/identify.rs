@@ -3,8 +3,10 @@
 use super::{CliError, progress_bar};
 use crate::bus::SocketCan;
 use crate::bus::timing::SpeedFactor;
+use crate::check::structural_warnings;
 use crate::config::{Problem, SpaceName, StrategyName};
 use crate::log::CandumpWriter;
+use crate::output::check_file;
 use crate::robot::identify::describe_model;
 use crate::robot::{BusOverrides, FrameLog, IdentifyOptions, IdentifyReport, Progress, identify};
 use std::io::{BufWriter, Write};
@@ -54,6 +56,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let mut problem = Problem::load(&args.config)?;
     if let Some(strategy) = args.strategy {
         problem.algorithm.strategy = strategy;
+    }
+    if let Some(path) = &args.json {
+        check_file("--json", path)?;
+    }
+    for warning in structural_warnings(&problem) {
+        eprintln!("warning: {warning}");
     }
     let bus = SocketCan::open(&args.iface)?;
     let interrupt = Arc::new(AtomicBool::new(false));

@@ -1,5 +1,7 @@
 use super::{CliError, progress_bar, thread_pool};
-use crate::config::{Problem, StrategyName};
+use crate::check::structural_warnings;
+use crate::config::{Problem, StrategyName, check_trials};
+use crate::output::check_file;
 use crate::simulate::{Summary, run_trials};
 use bodyschema_core::identify::StopRule;
 use std::path::PathBuf;
@@ -62,13 +64,27 @@ pub fn run(args: Args) -> Result<(), CliError> {
             (Some(StopRuleArg::Confident), _) | (None, StrategyName::Exact) => StopRule::Confident,
         })
         .map_err(|(key, message)| {
-            format!(
-                "{} (with the command-line overrides): key `{key}`: {message}",
-                problem.source
-            )
+            let flag = match key {
+                "algorithm.population" => args.population.map(|v| ("--population", v)),
+                "algorithm.alpha" => args.alpha.map(|v| ("--alpha", v)),
+                _ => None,
+            };
+            match flag {
+                Some((flag, value)) => format!("{flag} {value}: {message}"),
+                None => format!("{}: key `{key}`: {message}", problem.source),
+            }
         })?;
+    if let Some(trials) = args.trials {
+        check_trials(trials).map_err(|message| format!("--trials {trials}: {message}"))?;
+    }
     let trials = args.trials.unwrap_or(problem.simulation.trials);
     let seed = args.seed.unwrap_or(problem.simulation.seed);
+    if let Some(path) = &args.json {
+        check_file("--json", path)?;
+    }
+    for warning in structural_warnings(&problem) {
+        eprintln!("warning: {warning}");
+    }
 
     let bar = progress_bar(trials as u64, &problem.name());
     let started = Instant::now();

@@ -87,10 +87,30 @@ impl DriverConfig {
         let robot = &problem.setup.robot;
         bus.validate(robot.module_count())
             .map_err(|(key, message)| {
-                format!(
-                    "{} (with the command-line overrides): key `{key}`: {message}",
-                    problem.source
-                )
+                let flag = [
+                    ("bus.control_rate", "--rate", overrides.control_rate),
+                    (
+                        "bus.speed_fraction",
+                        "--speed-fraction",
+                        overrides.speed_fraction,
+                    ),
+                    (
+                        "bus.discovery_timeout",
+                        "--discovery-timeout",
+                        overrides.discovery_timeout,
+                    ),
+                    (
+                        "bus.reply_timeout",
+                        "--reply-timeout",
+                        overrides.reply_timeout,
+                    ),
+                ]
+                .into_iter()
+                .find_map(|(k, flag, value)| value.filter(|_| k == key).map(|v| (flag, v)));
+                match flag {
+                    Some((flag, value)) => format!("{flag} {value}: {message}"),
+                    None => format!("{}: key `{key}`: {message}", problem.source),
+                }
             })?;
         let mut modules = Vec::new();
         for ((index, module), raw) in robot

@@ -1,0 +1,134 @@
+//! Bad command-line input is refused before anything runs, and the error
+//! names the flag, not a config key: trial counts, outputs that cannot be
+//! written, overrides out of range, `bodyschema-sim --rate 0`.
+#![allow(
+    clippy::panic,
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::indexing_slicing
+)]
+
+use bodyschema::bus::timing::SpeedFactor;
+use bodyschema::config::Problem;
+use bodyschema::robot::{BusOverrides, DriverConfig};
+use bodyschema_sim::{SimOptions, Simulator, parse_truth};
+use clap::Parser;
+use std::time::Instant;
+
+/// The error of `bodyschema ARGS`.
+fn refused(args: &[&str]) -> String {
+    let cli = bodyschema::cli::Cli::try_parse_from(
+        std::iter::once("bodyschema").chain(args.iter().copied()),
+    )
+    .unwrap();
+    cli.run()
+        .expect_err("the command should be refused")
+        .to_string()
+}
+
+#[test]
+fn trial_counts_out_of_range_name_the_flag_and_the_bound() {
+    for command in [
+        &["simulate", "--config", "embedded:arm4-order.toml"][..],
+        &["experiment", "table2"][..],
+    ] {
+        for trials in ["0", "100000000000"] {
+            let args: Vec<&str> = command
+                .iter()
+                .copied()
+                .chain(["--trials", trials])
+                .collect();
+            let message = refused(&args);
+            assert!(
+                message.starts_with(&format!(
+                    "--trials {trials}: expected between 1 and 100000 trials"
+                )),
+                "{args:?}: {message}"
+            );
+        }
+    }
+}
+
+#[test]
+fn outputs_that_cannot_be_written_are_refused_before_any_trial() {
+    // The whole Baxter run would take minutes: the refusal comes first.
+    let message = refused(&[
+        "simulate",
+        "--trials",
+        "100000",
+        "--json",
+        "/nonexistent-bodyschema/summary.json",
+    ]);
+    assert!(
+        message.starts_with("--json /nonexistent-bodyschema/summary.json: cannot write there"),
+        "{message}"
+    );
+    let file = std::env::temp_dir().join(format!("bodyschema-bad-out-{}", std::process::id()));
+    std::fs::write(&file, "").unwrap();
+    let out = file.join("table2");
+    let message = refused(&["experiment", "table2", "--out", out.to_str().unwrap()]);
+    assert!(message.starts_with("--out "), "{message}");
+    assert!(message.contains("cannot write there"), "{message}");
+}
+
+#[test]
+fn overrides_out_of_range_blame_the_flag() {
+    let message = refused(&[
+        "simulate",
+        "--config",
+        "embedded:arm4-order.toml",
+        "--population",
+        "7",
+    ]);
+    assert!(
+        message.starts_with(
+            "--population 7: population 7 must be between 1 and 256 and a multiple of 6"
+        ),
+        "{message}"
+    );
+    let message = refused(&[
+        "simulate",
+        "--config",
+        "embedded:arm4-order.toml",
+        "--alpha",
+        "0",
+    ]);
+    assert!(
+        message.starts_with("--alpha 0: alpha must be between 1 and 1024"),
+        "{message}"
+    );
+
+    let problem = Problem::load("embedded:arm4-order.toml").unwrap();
+    let overrides = BusOverrides {
+        control_rate: Some(0.0),
+        ..BusOverrides::default()
+    };
+    let message = DriverConfig::new(&problem, SpeedFactor::REAL_TIME, &overrides).unwrap_err();
+    assert!(
+        message.starts_with("--rate 0: expected a rate in (0, 10000] Hz"),
+        "{message}"
+    );
+    let overrides = BusOverrides {
+        reply_timeout: Some(-1.0),
+        ..BusOverrides::default()
+    };
+    let message = DriverConfig::new(&problem, SpeedFactor::REAL_TIME, &overrides).unwrap_err();
+    assert!(message.starts_with("--reply-timeout -1: "), "{message}");
+}
+
+#[test]
+fn the_simulators_rate_flag_is_blamed_for_its_own_value() {
+    let problem = Problem::load("embedded:arm4-order.toml").unwrap();
+    let truth = parse_truth(&problem, "0z 1z 2z 3z").unwrap();
+    for rate in [0.0, -5.0, f64::NAN, 1e9] {
+        let options = SimOptions {
+            rate: Some(rate),
+            ..SimOptions::default()
+        };
+        let message = Simulator::new(&problem, truth, &options, Instant::now()).unwrap_err();
+        assert!(
+            message.starts_with(&format!("--rate {rate}: expected a rate in (0, 10000] Hz")),
+            "{message}"
+        );
+    }
+}
