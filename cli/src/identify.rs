@@ -3,8 +3,10 @@
 use super::{CliError, progress_bar};
 use bodyschema_host::bus::SocketCan;
 use bodyschema_host::bus::timing::SpeedFactor;
+use bodyschema_host::check::structural_warnings;
 use bodyschema_host::config::{Problem, SpaceName, StrategyName};
 use bodyschema_host::log::CandumpWriter;
+use bodyschema_host::output::check_file;
 use bodyschema_host::robot::identify::describe_model;
 use bodyschema_host::robot::{
     BusOverrides, FrameLog, IdentifyOptions, IdentifyReport, Progress, identify,
@@ -56,6 +58,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let mut problem = Problem::load(&args.config)?;
     if let Some(strategy) = args.strategy {
         problem.algorithm.strategy = strategy;
+    }
+    if let Some(path) = &args.json {
+        check_file("--json", path)?;
+    }
+    for warning in structural_warnings(&problem) {
+        eprintln!("warning: {warning}");
     }
     let bus = SocketCan::open(&args.iface)?;
     let interrupt = Arc::new(AtomicBool::new(false));

@@ -10,6 +10,7 @@ pub mod config;
 pub mod experiment;
 pub mod identifier;
 pub mod log;
+pub mod output;
 pub mod plot;
 pub mod robot;
 pub mod seeds;
