@@ -9,8 +9,8 @@
 //! beside it in a scratch directory.
 #![no_main]
 
-use bodyschema::config::Problem;
-use bodyschema::simulate::HostIdentifier;
+use bodyschema_host::config::Problem;
+use bodyschema_host::identifier::HostIdentifier;
 use bodyschema_core::identify::{Identifier, StopRule};
 use libfuzzer_sys::fuzz_target;
 use std::path::PathBuf;

@@ -10,8 +10,8 @@
 //! `f32`, or a second observation out of turn).
 #![no_main]
 
-use bodyschema::config::Problem;
-use bodyschema::space::AnySpace;
+use bodyschema_host::config::Problem;
+use bodyschema_host::space::AnySpace;
 use bodyschema_core::identify::{Action, Identifier, StopRule, Strategy};
 use bodyschema_core::kinematics::JointVector;
 use bodyschema_core::space::ModelSpace;

@@ -7,7 +7,7 @@
 //! byte 5 the length (mod 9), the rest the data.
 #![no_main]
 
-use bodyschema::bus::Frame;
+use bodyschema_host::bus::Frame;
 use bodyschema_core::wire::Message;
 use embedded_can::{ExtendedId, Frame as _, Id, StandardId};
 use libfuzzer_sys::fuzz_target;

@@ -10,12 +10,12 @@
     clippy::indexing_slicing
 )]
 
-use bodyschema::bus::Faults;
-use bodyschema::config::Problem;
-use bodyschema::log::{CandumpWriter, LogEntry, parse_log};
-use bodyschema::robot::{DriverError, IdentifyOptions, IdentifyReport, identify};
 use bodyschema_core::kinematics::Model;
 use bodyschema_core::wire::{self, Message, NodeState};
+use bodyschema_host::bus::Faults;
+use bodyschema_host::config::Problem;
+use bodyschema_host::log::{CandumpWriter, LogEntry, parse_log};
+use bodyschema_host::robot::{DriverError, IdentifyOptions, IdentifyReport, identify};
 use bodyschema_sim::{SimOptions, SimReport};
 use bodyschema_tests::{Rig, SharedBuffer, options, problem, seeded_truth, sim_options};
 use std::collections::BTreeSet;
@@ -23,10 +23,10 @@ use std::time::Duration;
 
 /// One run with faults on the host's and the simulator's sends, logged.
 struct FaultyRun {
-    result: Result<IdentifyReport, bodyschema::robot::IdentifyError>,
+    result: Result<IdentifyReport, bodyschema_host::robot::IdentifyError>,
     sim: SimReport,
     log: Vec<LogEntry>,
-    injected: bodyschema::bus::Injected,
+    injected: bodyschema_host::bus::Injected,
 }
 
 fn run(

@@ -3,7 +3,6 @@
 
 use crate::bus::timing::{Floor, SpeedFactor};
 use crate::config::Problem;
-use bodyschema_core::kinematics::JointKind;
 use bodyschema_core::wire::{self, ModuleKind, NodeId};
 use std::time::Duration;
 
@@ -58,20 +57,6 @@ pub struct DriverConfig {
     pub tolerance: i32,
 }
 
-/// A joint limit in wire units, rounded inwards (`round_up` for a lower
-/// limit), so that a setpoint clamped to it lies within the `f32` limit.
-/// `None` if it does not fit an `i32`.
-pub fn limit_micro(value: f32, round_up: bool) -> Option<i32> {
-    let scaled = f64::from(value) * wire::POSITION_SCALE;
-    let rounded = if round_up {
-        scaled.ceil()
-    } else {
-        scaled.floor()
-    };
-    (rounded.is_finite() && rounded >= f64::from(i32::MIN) && rounded <= f64::from(i32::MAX))
-        .then_some(rounded as i32)
-}
-
 impl DriverConfig {
     /// From a loaded problem; on error, a message naming the key.
     pub fn new(
@@ -87,10 +72,30 @@ impl DriverConfig {
         let robot = &problem.setup.robot;
         bus.validate(robot.module_count())
             .map_err(|(key, message)| {
-                format!(
-                    "{} (with the command-line overrides): key `{key}`: {message}",
-                    problem.source
-                )
+                let flag = [
+                    ("bus.control_rate", "--rate", overrides.control_rate),
+                    (
+                        "bus.speed_fraction",
+                        "--speed-fraction",
+                        overrides.speed_fraction,
+                    ),
+                    (
+                        "bus.discovery_timeout",
+                        "--discovery-timeout",
+                        overrides.discovery_timeout,
+                    ),
+                    (
+                        "bus.reply_timeout",
+                        "--reply-timeout",
+                        overrides.reply_timeout,
+                    ),
+                ]
+                .into_iter()
+                .find_map(|(k, flag, value)| value.filter(|_| k == key).map(|v| (flag, v)));
+                match flag {
+                    Some((flag, value)) => format!("{flag} {value}: {message}"),
+                    None => format!("{}: key `{key}`: {message}", problem.source),
+                }
             })?;
         let mut modules = Vec::new();
         for ((index, module), raw) in robot
@@ -109,8 +114,8 @@ impl DriverConfig {
             let joint = &module.joint;
             let bad_limits =
                 || format!("{name}: joint limits do not fit the wire's i32 micro-units");
-            let lower = limit_micro(joint.lower, true).ok_or_else(bad_limits)?;
-            let upper = limit_micro(joint.upper, false).ok_or_else(bad_limits)?;
+            let lower = wire::lower_limit_to_micro(joint.lower).map_err(|_| bad_limits())?;
+            let upper = wire::upper_limit_to_micro(joint.upper).map_err(|_| bad_limits())?;
             let speed = f64::from(joint.max_velocity) * bus.speed_fraction;
             if speed.is_nan() || speed <= 0.0 {
                 return Err(format!(
@@ -122,10 +127,7 @@ impl DriverConfig {
             modules.push(ModuleSpec {
                 node,
                 name,
-                kind: match joint.kind {
-                    JointKind::Revolute => ModuleKind::Revolute,
-                    JointKind::Prismatic => ModuleKind::Prismatic,
-                },
+                kind: ModuleKind::from(joint.kind),
                 lower,
                 upper,
                 speed,

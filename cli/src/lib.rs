@@ -79,7 +79,7 @@ pub struct NoiseArgs {
 
 impl NoiseArgs {
     /// The rates given, checked: an error names the flag.
-    pub fn overrides(self) -> Result<crate::simulate::NoiseOverride, CliError> {
+    pub fn overrides(self) -> Result<bodyschema_host::simulate::NoiseOverride, CliError> {
         for (flag, rate) in [
             ("--false-contact-rate", self.false_contact_rate),
             ("--missed-contact-rate", self.missed_contact_rate),
@@ -92,7 +92,7 @@ impl NoiseArgs {
                 );
             }
         }
-        Ok(crate::simulate::NoiseOverride {
+        Ok(bodyschema_host::simulate::NoiseOverride {
             false_contact_rate: self.false_contact_rate,
             missed_contact_rate: self.missed_contact_rate,
         })
