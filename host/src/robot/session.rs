@@ -6,7 +6,9 @@
 //! (Ctrl-C), takes the caller's commands, polls the driver, sends what it
 //! queued (logging every frame), hands its events over, and waits for the
 //! next frame until the driver's next deadline (at most
-//! [`MAX_WAIT`]). Because the thread keeps ticking while the caller
+//! [`MAX_WAIT`]), then takes every frame already waiting before it polls
+//! the driver again, so that a thread descheduled for a while does not
+//! time out replies that are in its queue. Because the thread keeps ticking while the caller
 //! computes, the modules' watchdogs stay fed between moves.
 //!
 //! Every way out that is not [`Session::finish`] sends the emergency stop:
@@ -28,6 +30,10 @@ use std::time::{Duration, Instant, SystemTime};
 /// Longest the I/O thread waits for a frame before it looks at its
 /// commands and the interrupt flag again.
 pub const MAX_WAIT: Duration = Duration::from_millis(5);
+
+/// Most frames the I/O thread takes in one turn (a flood of frames does
+/// not hold up what the driver sends).
+const MAX_FRAMES_PER_POLL: usize = 1024;
 
 /// A frame log: candump `-L` lines into any writer.
 pub type FrameLog = CandumpWriter<Box<dyn Write + Send>>;
@@ -245,13 +251,20 @@ fn io_loop(
         let wait = deadline
             .map_or(MAX_WAIT, |d| d.saturating_duration_since(Instant::now()))
             .min(MAX_WAIT);
-        match bus.receive(wait) {
-            Ok(Some(frame)) => {
-                write_log(&mut log, &frame);
-                driver.handle_frame(Instant::now(), &frame);
+        let mut wait = wait;
+        for _ in 0..MAX_FRAMES_PER_POLL {
+            match bus.receive(wait) {
+                Ok(Some(frame)) => {
+                    write_log(&mut log, &frame);
+                    driver.handle_frame(Instant::now(), &frame);
+                    wait = Duration::ZERO;
+                }
+                Ok(None) => break,
+                Err(e) => {
+                    driver.abort(DriverError::Bus(e.to_string()));
+                    break;
+                }
             }
-            Ok(None) => {}
-            Err(e) => driver.abort(DriverError::Bus(e.to_string())),
         }
     }
     let mut log_lines = 0;
