@@ -207,13 +207,6 @@ pub fn model_collides(
 
 #[cfg(test)]
 mod tests {
-    #![allow(
-        clippy::unwrap_used,
-        clippy::indexing_slicing,
-        clippy::panic,
-        clippy::expect_used
-    )]
-
     use super::*;
     use crate::geometry::{Capsule, Cuboid, HalfSpace, Point, Pose, Sphere, Vector};
     use crate::kinematics::{Arm, Axis, JointVector, Robot};

@@ -582,13 +582,6 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
 
 #[cfg(test)]
 mod tests {
-    #![allow(
-        clippy::unwrap_used,
-        clippy::indexing_slicing,
-        clippy::panic,
-        clippy::expect_used
-    )]
-
     use super::*;
     use crate::evolve::EvolutionParams;
     use crate::exact::ExactParams;

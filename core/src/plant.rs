@@ -194,13 +194,6 @@ pub fn draw_truth<S: ModelSpace + ?Sized>(
 
 #[cfg(test)]
 mod tests {
-    #![allow(
-        clippy::unwrap_used,
-        clippy::indexing_slicing,
-        clippy::panic,
-        clippy::expect_used
-    )]
-
     use super::*;
     use crate::geometry::{Point, Pose, Sphere};
     use crate::kinematics::Axis;

@@ -523,13 +523,6 @@ impl<'a, const P: usize, const C: usize> Predictor<'a, P, C> {
 
 #[cfg(test)]
 mod tests {
-    #![allow(
-        clippy::unwrap_used,
-        clippy::indexing_slicing,
-        clippy::panic,
-        clippy::expect_used
-    )]
-
     use super::*;
     use crate::collision::touches_world;
     use crate::kinematics::{JointVector, pose_robot};

@@ -220,13 +220,6 @@ pub fn select_test<const P: usize>(
 
 #[cfg(test)]
 mod tests {
-    #![allow(
-        clippy::unwrap_used,
-        clippy::indexing_slicing,
-        clippy::panic,
-        clippy::expect_used
-    )]
-
     use super::*;
     use crate::geometry::{HalfSpace, Pose, Vector};
     use crate::kinematics::{Axis, Model, Slot};

@@ -1,10 +1,4 @@
 //! Small robots and worlds for the unit tests.
-#![allow(
-    clippy::unwrap_used,
-    clippy::indexing_slicing,
-    clippy::panic,
-    clippy::expect_used
-)]
 
 use crate::geometry::{Capsule, Cuboid, HalfSpace, Point, Pose, Vector};
 use crate::kinematics::{Arm, Axis, Joint, JointKind, Link, Module, Robot};

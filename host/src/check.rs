@@ -404,12 +404,6 @@ fn one_changes(problem: &Problem, model: &Model) -> Vec<(String, Model)> {
 
 #[cfg(test)]
 mod tests {
-    #![allow(
-        clippy::unwrap_used,
-        clippy::expect_used,
-        clippy::panic,
-        clippy::indexing_slicing
-    )]
     use super::*;
     use crate::config::EMBEDDED;
 

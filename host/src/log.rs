@@ -207,7 +207,6 @@ pub fn parse_log(text: &str) -> Result<Vec<LogEntry>, (usize, ParseError)> {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
     use bodyschema_core::wire::{Message, NodeId, Setpoint};

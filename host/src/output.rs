@@ -40,7 +40,6 @@ pub fn check_dir(flag: &str, path: &Path) -> Result<(), String> {
 
 #[cfg(test)]
 mod tests {
-    #![allow(clippy::unwrap_used)]
     use super::*;
 
     #[test]

@@ -26,6 +26,17 @@ use std::time::{Duration, Instant};
 /// at their wall-clock floors.
 pub const SPEED: f64 = 1000.0;
 
+/// The error of `bodyschema ARGS`, run in this process.
+pub fn refused(args: &[&str]) -> String {
+    use clap::Parser;
+    let cli =
+        bodyschema::Cli::try_parse_from(std::iter::once("bodyschema").chain(args.iter().copied()))
+            .unwrap();
+    cli.run()
+        .expect_err("the command should be refused")
+        .to_string()
+}
+
 /// A config of the repository's `configs/`.
 pub fn problem(name: &str) -> Problem {
     let path = format!("{}/../configs/{name}", env!("CARGO_MANIFEST_DIR"));

@@ -1,29 +1,13 @@
 //! Bad command-line input is refused before anything runs, and the error
 //! names the flag, not a config key: trial counts, outputs that cannot be
 //! written, overrides out of range, `bodyschema-sim --rate 0`.
-#![allow(
-    clippy::panic,
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::indexing_slicing
-)]
 
 use bodyschema_host::bus::timing::SpeedFactor;
 use bodyschema_host::config::Problem;
 use bodyschema_host::robot::{BusOverrides, DriverConfig};
 use bodyschema_sim::{SimOptions, Simulator, parse_truth};
-use clap::Parser;
+use bodyschema_tests::refused;
 use std::time::Instant;
-
-/// The error of `bodyschema ARGS`.
-fn refused(args: &[&str]) -> String {
-    let cli =
-        bodyschema::Cli::try_parse_from(std::iter::once("bodyschema").chain(args.iter().copied()))
-            .unwrap();
-    cli.run()
-        .expect_err("the command should be refused")
-        .to_string()
-}
 
 #[test]
 fn trial_counts_out_of_range_name_the_flag_and_the_bound() {

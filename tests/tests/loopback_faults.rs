@@ -1,12 +1,6 @@
 //! Faults on the loopback bus: a module that falls silent, garbage frames,
 //! Ctrl-C, modules missing or unexpected at discovery, the joint limits and
 //! the modules' watchdog.
-#![allow(
-    clippy::panic,
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::indexing_slicing
-)]
 
 use bodyschema_core::kinematics::JointVector;
 use bodyschema_core::wire::{self, Faults, Message, NodeId, NodeState, Setpoint, Target};

@@ -1,11 +1,5 @@
 //! Host ↔ simulator over the in-process loopback bus: `identify` finds the
 //! simulator's true model, deterministically.
-#![allow(
-    clippy::panic,
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::indexing_slicing
-)]
 
 use bodyschema_core::identify::Strategy;
 use bodyschema_core::kinematics::Model;
@@ -14,6 +8,7 @@ use bodyschema_host::config::Problem;
 use bodyschema_host::robot::IdentifyReport;
 use bodyschema_tests::{options, problem, run_loopback, seeded_truth, sim_options};
 
+#[allow(clippy::panic, reason = "a test helper: a panic fails its test")]
 fn identify_seeded(problem: &Problem, seed: u64) -> (Model, IdentifyReport) {
     let truth = seeded_truth(problem, seed);
     let run = run_loopback(problem, truth, &sim_options(seed), options());

@@ -1,12 +1,6 @@
 //! What a user sees when SocketCAN is not there: the interface missing
 //! (os error 19) or the kernel without CAN (os error 97), and that the
 //! `ip link` advice is given only where creating the interface can work.
-#![allow(
-    clippy::panic,
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::indexing_slicing
-)]
 
 use bodyschema_host::bus::{SocketCan, describe_open_error, kernel_has_can};
 use clap::Parser;

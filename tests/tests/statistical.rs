@@ -1,20 +1,10 @@
 //! Seeded statistical tests of the whole method, in process: the identifier
 //! against the simulated robot, as `bodyschema simulate` runs it.
-#![allow(
-    clippy::panic,
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::indexing_slicing
-)]
 
 use bodyschema_core::identify::{StopReason, StopRule, Strategy};
-use bodyschema_host::config::{Problem, StrategyName};
+use bodyschema_host::config::StrategyName;
 use bodyschema_host::simulate::{Summary, run_trials};
-
-fn problem(name: &str) -> Problem {
-    let path = format!("{}/../configs/{name}", env!("CARGO_MANIFEST_DIR"));
-    Problem::load(&path).unwrap_or_else(|e| panic!("{e}"))
-}
+use bodyschema_tests::problem;
 
 #[test]
 fn arm4_order_is_identified_in_at_least_95_percent_of_50_trials() {
@@ -59,6 +49,7 @@ fn results_do_not_depend_on_the_thread_count() {
 /// The default strategy with the rule a real robot uses: `trials` seeded
 /// trials (seed 1), of which at least `least` must end confident on the
 /// truth and none confident on a wrong model.
+#[allow(clippy::panic, reason = "a test helper: a panic fails its test")]
 fn confident_on_the_truth(name: &str, trials: usize, least: usize) {
     let problem = problem(name);
     let params = problem

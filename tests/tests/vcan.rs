@@ -2,12 +2,6 @@
 //! by default, because most kernels (and containers) have no vcan0; the
 //! test command runs it with `--ignored` where vcan0 exists, and the VM
 //! script tests/vcan-identify.sh covers the other machines.
-#![allow(
-    clippy::panic,
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::indexing_slicing
-)]
 
 use bodyschema_host::bus::SocketCan;
 use bodyschema_host::robot::identify;

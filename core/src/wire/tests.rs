@@ -1,8 +1,6 @@
 //! Tests of the whole layer through `embedded_can::Frame`: golden layouts,
 //! round trips, rejections and a seeded random-frame property test.
 
-#![allow(clippy::unwrap_used, clippy::indexing_slicing, clippy::panic)]
-
 extern crate std;
 
 use std::format;

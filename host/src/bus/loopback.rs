@@ -122,7 +122,6 @@ impl Bus for LoopbackEndpoint {
 }
 
 #[cfg(test)]
-#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
 

@@ -1,9 +1,3 @@
-#![allow(
-    clippy::unwrap_used,
-    clippy::expect_used,
-    clippy::panic,
-    clippy::indexing_slicing
-)]
 use super::*;
 use bodyschema_core::identify::StopRule;
 use bodyschema_core::kinematics::JointReading;

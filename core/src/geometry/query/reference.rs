@@ -1,11 +1,5 @@
 //! Brute-force references for the query tests: sample one segment densely and
 //! measure each sample point exactly against the other shape.
-#![allow(
-    clippy::unwrap_used,
-    clippy::indexing_slicing,
-    clippy::panic,
-    clippy::expect_used
-)]
 
 use crate::geometry::{Capsule, Cuboid, HalfSpace, Point, Pose, Real, Sphere, Vector};
 use nalgebra::{UnitQuaternion, Vector3};
