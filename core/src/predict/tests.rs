@@ -1,0 +1,256 @@
+use super::*;
+use crate::collision::touches_world;
+use crate::kinematics::{JointVector, pose_robot};
+use crate::random::{below, chance, uniform};
+use crate::space::{AxesSpace, ModelSpace, OrderSpace};
+use crate::testing;
+use rand_core::SeedableRng;
+use rand_xoshiro::Xoshiro256PlusPlus;
+use std::vec::Vec;
+
+/// How the models checked touched, found here from their capsules.
+#[derive(Debug, Default)]
+struct Seen {
+    free: usize,
+    /// An arm touches an obstacle or itself.
+    arm: usize,
+    /// Only two arms touch each other.
+    across: usize,
+    /// Free, with a free slice that found no room in the pool.
+    unpooled: usize,
+}
+
+fn tally(robot: &Robot, world: &World, model: &Model, q: &JointVector, seen: &mut Seen) {
+    let mut posed = PosedRobot::default();
+    pose_robot(robot, model, &JointMotions::new(robot, q), &mut posed);
+    let links = &posed.capsules;
+    let skip = robot.neighbour_skip();
+    let pairs = |same_arm: bool| {
+        links.iter().enumerate().any(|(i, a)| {
+            links[i + 1..].iter().any(|b| {
+                let same = a.arm == b.arm;
+                same == same_arm
+                    && !(same && a.position.abs_diff(b.position) <= skip)
+                    && capsules_touch(a, b)
+            })
+        })
+    };
+    if links.iter().any(|l| touches_world(world, l)) || pairs(true) {
+        seen.arm += 1;
+    } else if pairs(false) {
+        seen.across += 1;
+    } else {
+        seen.free += 1;
+    }
+}
+
+/// A joint vector on the way from `start` to a random one.
+fn near(robot: &Robot, start: &JointVector, rng: &mut Xoshiro256PlusPlus) -> JointVector {
+    let mut random = *start;
+    for (value, module) in random.as_mut_slice().iter_mut().zip(robot.modules()) {
+        *value = uniform(rng, module.joint.lower, module.joint.upper);
+    }
+    start.lerp(&random, uniform(rng, 0.0, 1.0))
+}
+
+/// Predictor verdicts against `model_collides` for families of models
+/// of `space`, random member sets (in random order, with a slot that has
+/// no model) and random undecided members, at joint vectors near `start`.
+fn compare<const C: usize>(
+    robot: &Robot,
+    world: &World,
+    space: &dyn ModelSpace,
+    start: &JointVector,
+    seed: u64,
+) -> Seen {
+    const P: usize = 48;
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+    let mut scratch = PosedRobot::default();
+    let mut seen = Seen::default();
+    for _ in 0..12 {
+        let (parents, children) = (1 + below(&mut rng, 8), below(&mut rng, 6));
+        let models = testing::families(space, &mut rng, parents, children);
+        let mut members: Vec<u16> = (0..models.len() as u16 + 1).collect();
+        for i in (1..members.len()).rev() {
+            members.swap(i, below(&mut rng, i + 1));
+        }
+        members.truncate(1 + below(&mut rng, members.len()));
+        let mut predictor: Predictor<'_, P, C> = Predictor::new(robot, world, &models);
+        predictor.plan(&members);
+        assert_eq!(predictor.members(), &members[..]);
+        for _ in 0..8 {
+            let q = near(robot, start, &mut rng);
+            let motions = JointMotions::new(robot, &q);
+            let all = chance(&mut rng, 0.5);
+            let before: Vec<bool> = members
+                .iter()
+                .map(|_| all || chance(&mut rng, 0.5))
+                .collect();
+            let mut undecided = before.clone();
+            predictor.find_contacts(&motions, &mut undecided, &mut scratch);
+            for (i, &slot) in members.iter().enumerate() {
+                let expected = models
+                    .get(usize::from(slot))
+                    .is_some_and(|m| model_collides(robot, world, m, &motions, &mut scratch));
+                assert_eq!(
+                    undecided[i],
+                    before[i] && !expected,
+                    "member {i} (slot {slot}) at {q:?}"
+                );
+                if let (true, Some(model)) = (before[i], models.get(usize::from(slot))) {
+                    tally(robot, world, model, &q, &mut seen);
+                }
+            }
+            for (a, plan) in predictor.arms.iter().enumerate() {
+                let Some(row) = pooled_row(predictor.last, a) else {
+                    continue;
+                };
+                for (slice, state) in predictor.posed[row].iter().enumerate() {
+                    let needed = predictor.needed[row][slice] && slice < plan.distinct.len();
+                    if needed && matches!(state, Posed::Unpooled) {
+                        seen.unpooled += 1;
+                    }
+                }
+            }
+        }
+    }
+    seen
+}
+
+fn assert_covered(seen: &Seen, across: bool, unpooled: bool) {
+    assert!(seen.free > 50 && seen.arm > 50, "premise: {seen:?}");
+    assert!(
+        !across || seen.across > 5,
+        "premise: arms touch each other: {seen:?}"
+    );
+    assert_eq!(unpooled, seen.unpooled > 0, "{seen:?}");
+}
+
+#[test]
+fn order_space_verdicts_are_those_of_model_collides() {
+    let robot = testing::baxter_like();
+    let world = testing::baxter_like_world();
+    // Families as diverse as the coverage premises were set for.
+    let space = OrderSpace::new(&robot)
+        .unwrap()
+        .with_mutation_rate(1.0 / 7.0)
+        .unwrap();
+    let start = testing::baxter_like_start();
+    let open = World::new(&[]).unwrap();
+    for seed in 0..4 {
+        assert_covered(
+            &compare::<512>(&robot, &world, &space, &start, seed),
+            false,
+            false,
+        );
+        // Room for one arm: the other models are posed whole.
+        assert_covered(
+            &compare::<9>(&robot, &world, &space, &start, seed),
+            false,
+            true,
+        );
+        // Without obstacles the arms reach each other more often.
+        assert_covered(
+            &compare::<512>(&robot, &open, &space, &start, seed),
+            true,
+            false,
+        );
+    }
+}
+
+#[test]
+fn axes_space_verdicts_are_those_of_model_collides() {
+    let robot = testing::baxter_like();
+    let world = testing::baxter_like_world();
+    let space = AxesSpace::new(&robot, &[0, 7]).unwrap();
+    let start = testing::baxter_like_start();
+    let open = World::new(&[]).unwrap();
+    for seed in 0..4 {
+        assert_covered(
+            &compare::<512>(&robot, &world, &space, &start, seed),
+            false,
+            false,
+        );
+        assert_covered(
+            &compare::<9>(&robot, &world, &space, &start, seed),
+            false,
+            true,
+        );
+        assert_covered(
+            &compare::<512>(&robot, &open, &space, &start, seed),
+            true,
+            false,
+        );
+    }
+}
+
+#[test]
+fn other_robots_verdicts_are_those_of_model_collides() {
+    // Two folding arms near each other, skip 1; one arm alone.
+    let robot = testing::robot(2, 4);
+    let space = OrderSpace::new(&robot).unwrap();
+    let start = JointVector::zeros(8).unwrap();
+    for seed in 0..3 {
+        let seen = compare::<512>(&robot, &testing::world(), &space, &start, seed);
+        assert_covered(&seen, false, false);
+    }
+    let robot = testing::arm4();
+    let start = JointVector::zeros(4).unwrap();
+    for space in [
+        &OrderSpace::new(&robot).unwrap() as &dyn ModelSpace,
+        &AxesSpace::new(&robot, &[0]).unwrap(),
+    ] {
+        let seen = compare::<4>(&robot, &testing::arm4_world(), space, &start, 5);
+        assert_covered(&seen, false, false);
+        assert_eq!(seen.across, 0);
+    }
+}
+
+/// Random sets of links, near the origin and 1 km from it, from
+/// overlapping to 1.5 m apart: reaches that are apart have no
+/// overlapping bounding spheres between them.
+#[test]
+fn apart_reaches_have_no_overlapping_bounds() {
+    use crate::geometry::{Capsule, Point, Vector};
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(12);
+    let link = |rng: &mut Xoshiro256PlusPlus, at: Vector| {
+        let v = |rng: &mut Xoshiro256PlusPlus| {
+            Vector::new(
+                uniform(rng, -0.3, 0.3),
+                uniform(rng, -0.3, 0.3),
+                uniform(rng, -0.3, 0.3),
+            )
+        };
+        let a = Point::from(at + v(rng));
+        let capsule = Capsule::new(a, a + v(rng), uniform(rng, 0.0, 0.1));
+        PosedCapsule {
+            bound: capsule.bounding_sphere(),
+            capsule,
+            arm: 0,
+            position: 0,
+        }
+    };
+    let (mut apart, mut close) = (0, 0);
+    for case in 0..4000 {
+        let origin = Vector::x() * [0.0, 1000.0][case % 2];
+        let first: Vec<PosedCapsule> = (0..1 + case % 4).map(|_| link(&mut rng, origin)).collect();
+        let second: Vec<PosedCapsule> = (0..1 + case % 3)
+            .map(|_| {
+                let at = origin + Vector::y() * uniform(&mut rng, 0.0, 1.5);
+                link(&mut rng, at)
+            })
+            .collect();
+        let overlapping = first
+            .iter()
+            .any(|x| second.iter().any(|y| x.bound.overlaps(&y.bound)));
+        let is_apart = Reach::of(&first).apart(&Reach::of(&second));
+        assert!(!(is_apart && overlapping), "{first:?} {second:?}");
+        apart += usize::from(is_apart);
+        close += usize::from(!is_apart && !overlapping);
+    }
+    assert!(Reach::of(&[]).apart(&Reach::of(&[link(&mut rng, Vector::zeros())])));
+    assert!(
+        apart > 500 && close > 200,
+        "premise: {apart} apart, {close} close but apart"
+    );
+}
