@@ -1,7 +1,14 @@
-//! Every fixed capacity of the core, chosen in one place.
+//! The fixed capacities of the robot description and the world.
 //!
-//! The population and the model bank are const generics of the identifier;
-//! the sizes here bound the robot description and the world.
+//! The population, the model bank and the exact strategy's candidates are
+//! const generics of the identifier. The bounds of a test's work sit with
+//! the code they size: Algorithm 1's samples, path checks and pose pool in
+//! [`crate::select`] ([`MAX_SAMPLES`](crate::select::MAX_SAMPLES),
+//! [`MAX_PATH_CHECKS`](crate::select::MAX_PATH_CHECKS),
+//! [`POOL_CAPSULES`](crate::select::POOL_CAPSULES)), the exact strategy's in
+//! [`crate::exact`] ([`MAX_SAMPLE`](crate::exact::MAX_SAMPLE),
+//! [`MAX_CHECKS`](crate::exact::MAX_CHECKS),
+//! [`MAX_PROPOSALS`](crate::exact::MAX_PROPOSALS)).
 
 /// Joints (modules) in the whole robot, over all arms.
 pub const MAX_MODULES: usize = 16;

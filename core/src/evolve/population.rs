@@ -88,12 +88,6 @@ impl<const P: usize> Population<P> {
         }
     }
 
-    /// Resets h (and the miss counts) for a new iteration.
-    pub fn reset_error(&mut self) {
-        self.error.iter_mut().for_each(|h| *h = 0.0);
-        self.misses.iter_mut().for_each(|m| *m = 0);
-    }
-
     /// Whether slot `a` is fitter than slot `b`: lower h, then lower slot.
     #[inline]
     pub fn fitter(&self, a: usize, b: usize) -> bool {

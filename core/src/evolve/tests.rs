@@ -1,10 +1,3 @@
-#![allow(
-    clippy::unwrap_used,
-    clippy::indexing_slicing,
-    clippy::panic,
-    clippy::expect_used
-)]
-
 use super::*;
 use crate::kinematics::Model;
 use crate::random::below;
@@ -327,10 +320,6 @@ fn record_is_eq_4_with_a_miss_counter() {
     population.record(false, &[0.5, 0.25, 1.0, 0.75]);
     assert_eq!(population.error(), &[0.5, 1.0, 2.0, 1.25]);
     assert_eq!(population.misses(), &[0, 1, 2, 1]);
-    population.reset_error();
-    assert_eq!(population.error(), &[0.0; 4]);
-    assert_eq!(population.misses(), &[0; 4]);
-    assert_eq!(population.len(), 4, "reset keeps the models");
 }
 
 #[test]

@@ -12,14 +12,12 @@
 //! candidates ([`crate::space`]).
 
 mod chain;
-mod jacobian;
 mod joints;
 mod model;
 mod module;
 mod robot;
 
 pub use chain::{JointMotions, PosedCapsule, PosedRobot, pose_robot};
-pub use jacobian::{pose_error_bound, tip_sigma_max};
 pub use joints::JointVector;
 pub use model::{Model, Slot};
 pub use module::{Axis, Joint, JointKind, Link, Module};

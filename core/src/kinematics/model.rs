@@ -73,8 +73,7 @@ impl Model {
 }
 
 impl core::fmt::Display for Model {
-    /// Module indices in chain order, with the axis where it differs from Z:
-    /// `[0 1 2x 3y ...]`.
+    /// Module indices in chain order, each with its axis: `[0z 1z 2x 3y ...]`.
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         f.write_str("[")?;
         for (i, slot) in self.slots().iter().enumerate() {

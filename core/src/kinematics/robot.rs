@@ -1,4 +1,4 @@
-use super::{JointKind, JointVector, Module, Slot};
+use super::{JointVector, Module, Slot};
 use crate::capacity::{MAX_ARMS, MAX_MODULES};
 use crate::geometry::Pose;
 
@@ -208,12 +208,5 @@ impl Robot {
             .map(|c| c.a.coords.norm().max(c.b.coords.norm()) + c.radius)
             .fold(0.0f32, f32::max);
         offsets + farthest
-    }
-
-    /// Whether every joint is revolute (test lengths are then in radians).
-    pub fn all_revolute(&self) -> bool {
-        self.modules
-            .iter()
-            .all(|m| m.joint.kind == JointKind::Revolute)
     }
 }

@@ -28,7 +28,7 @@ mod tests;
 pub use algorithm::{AlgorithmSection, ExactSection, SensorPdfName, StrategyName};
 pub use bus::BusSection;
 pub use problem::{JointsName, MAX_TRIALS, Problem, SimulationSection, SpaceName, check_trials};
-pub use robot::{RobotSetup, load_robot_file};
+pub use robot::RobotSetup;
 pub use source::{EMBEDDED, EMBEDDED_PREFIX};
 
 use std::fmt;

@@ -206,11 +206,6 @@ fn point(v: Triple) -> Point {
     Point::new(x, y, z)
 }
 
-/// Loads a robot-and-world file.
-pub fn load_robot_file(spec: &str) -> Result<RobotSetup, ConfigError> {
-    load_robot(&Source::parse(spec))
-}
-
 /// The first name that appears twice, with its two indices.
 fn duplicate<'a>(names: impl Iterator<Item = &'a str>) -> Option<(usize, usize, &'a str)> {
     let names: Vec<&str> = names.collect();
