@@ -35,6 +35,9 @@ pub mod event;
 mod motion;
 mod ticks;
 
+#[cfg(test)]
+mod tests;
+
 pub use error::DriverError;
 pub use event::{Discovery, Event, MoveReport, Stats};
 
