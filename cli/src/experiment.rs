@@ -125,7 +125,7 @@ fn run_one(
     trials: usize,
     seed: u64,
 ) -> Result<bodyschema_host::experiment::RowResult, CliError> {
-    let bar = progress_bar(trials as u64, &row.label());
+    let bar = progress_bar(trials as u64, &row.label(), "trials");
     let result = pool.install(|| run_row(spec, row, trials, seed, &|_| bar.inc(1)))?;
     let s = &result.summary;
     bar.finish();

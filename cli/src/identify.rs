@@ -81,7 +81,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     };
     let max_tests = u64::from(problem.algorithm.max_iterations)
         * u64::from(problem.algorithm.tests_per_iteration);
-    let bar = progress_bar(max_tests, &problem.name());
+    let bar = progress_bar(max_tests, &problem.name(), "tests (at most)");
     let progress_bar = bar.clone();
     let options = IdentifyOptions {
         speed: args.speed,

@@ -5,6 +5,8 @@ mod identify;
 mod simulate;
 
 use clap::{Parser, Subcommand};
+use std::io::IsTerminal;
+use std::time::{Duration, Instant};
 
 /// Identify a modular robot arm's module order or joint axes from its
 /// collision sensors.
@@ -41,8 +43,10 @@ impl Cli {
     }
 }
 
-/// A progress bar on stderr (hidden when stderr is not a terminal).
-pub(crate) fn progress_bar(len: u64, label: &str) -> indicatif::ProgressBar {
+/// Progress on stderr: a bar on a terminal; otherwise (a log file, CI) a
+/// line every [`PLAIN_INTERVAL`] with the count done, the time elapsed and
+/// an estimate of the time left, so that a long run shows it is alive.
+pub(crate) fn progress_bar(len: u64, label: &str, unit: &'static str) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(len);
     let style = indicatif::ProgressStyle::with_template(
         "{prefix:>16} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}",
@@ -51,7 +55,66 @@ pub(crate) fn progress_bar(len: u64, label: &str) -> indicatif::ProgressBar {
     .progress_chars("=> ");
     bar.set_style(style);
     bar.set_prefix(label.to_string());
+    if !std::io::stderr().is_terminal() {
+        plain_progress(&bar, label.to_string(), unit);
+    }
     bar
+}
+
+/// How often progress is printed when stderr is not a terminal.
+pub const PLAIN_INTERVAL: Duration = Duration::from_secs(5);
+
+/// Prints [`plain_line`]s for `bar` until it is finished or dropped.
+fn plain_progress(bar: &indicatif::ProgressBar, label: String, unit: &'static str) {
+    let weak = bar.downgrade();
+    let started = Instant::now();
+    std::thread::spawn(move || {
+        let mut next = started + PLAIN_INTERVAL;
+        loop {
+            std::thread::sleep(Duration::from_millis(100));
+            let Some(bar) = weak.upgrade() else {
+                return;
+            };
+            if bar.is_finished() {
+                return;
+            }
+            let now = Instant::now();
+            if now < next {
+                continue;
+            }
+            next += PLAIN_INTERVAL;
+            let total = bar.length().unwrap_or(0);
+            eprintln!(
+                "{}",
+                plain_line(&label, unit, bar.position(), total, now - started)
+            );
+        }
+    });
+}
+
+/// One progress line: `baxter-order: 37/100 trials, 1m 12s elapsed, about
+/// 2m 03s left`. The estimate assumes the rest goes at the pace so far.
+pub fn plain_line(label: &str, unit: &str, done: u64, total: u64, elapsed: Duration) -> String {
+    let left = if done == 0 {
+        "no estimate yet".to_string()
+    } else {
+        let rest = elapsed.as_secs_f64() * total.saturating_sub(done) as f64 / done as f64;
+        format!("about {} left", minutes(rest))
+    };
+    format!(
+        "{label}: {done}/{total} {unit}, {} elapsed, {left}",
+        minutes(elapsed.as_secs_f64())
+    )
+}
+
+/// `42s`, `3m 07s`, `1h 02m`.
+fn minutes(seconds: f64) -> String {
+    let s = seconds.round() as u64;
+    match s {
+        0..60 => format!("{s}s"),
+        60..3600 => format!("{}m {:02}s", s / 60, s % 60),
+        _ => format!("{}h {:02}m", s / 3600, (s % 3600) / 60),
+    }
 }
 
 /// A rayon pool of `threads` threads (0: one per core).
@@ -59,4 +122,22 @@ pub(crate) fn thread_pool(threads: usize) -> Result<rayon::ThreadPool, CliError>
     Ok(rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plain_progress_lines_say_done_elapsed_and_left() {
+        let line = plain_line("baxter-order", "trials", 25, 100, Duration::from_secs(72));
+        assert_eq!(
+            line,
+            "baxter-order: 25/100 trials, 1m 12s elapsed, about 3m 36s left"
+        );
+        let line = plain_line("arm4", "tests", 0, 60, Duration::from_secs(5));
+        assert_eq!(line, "arm4: 0/60 tests, 5s elapsed, no estimate yet");
+        let line = plain_line("x", "trials", 1, 100, Duration::from_secs(3600));
+        assert_eq!(line, "x: 1/100 trials, 1h 00m elapsed, about 99h 00m left");
+    }
 }

@@ -86,7 +86,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         eprintln!("warning: {warning}");
     }
 
-    let bar = progress_bar(trials as u64, &problem.name());
+    let bar = progress_bar(trials as u64, &problem.name(), "trials");
     let started = Instant::now();
     let results = thread_pool(args.threads)?
         .install(|| run_trials(&problem, &params, seed, trials, &|_| bar.inc(1)))?;
