@@ -1,8 +1,12 @@
-//! `bodyschema identify`: identify the robot on a CAN bus.
+//! `bodyschema identify`: identify the robot on a CAN bus, or, with
+//! `--loopback`, the configured modules emulated in process (the module
+//! simulator of `bodyschema-sim` on the in-process loopback bus, driven by
+//! the same driver, with the same frames and log, as a real robot).
 
 use super::{CliError, progress_bar};
-use bodyschema_host::bus::SocketCan;
+use bodyschema_core::kinematics::Model;
 use bodyschema_host::bus::timing::SpeedFactor;
+use bodyschema_host::bus::{Bus, LoopbackBus, SocketCan};
 use bodyschema_host::check::structural_warnings;
 use bodyschema_host::config::{Problem, SpaceName, StrategyName};
 use bodyschema_host::log::CandumpWriter;
@@ -11,16 +15,34 @@ use bodyschema_host::robot::identify::describe_model;
 use bodyschema_host::robot::{
     BusOverrides, FrameLog, IdentifyOptions, IdentifyReport, Progress, identify,
 };
+use bodyschema_host::seeds::TrialSeeds;
+use bodyschema_host::simulate::trial_truth;
+use bodyschema_sim::{SimOptions, Simulator};
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::thread::JoinHandle;
+use std::time::Instant;
 
 #[derive(Debug, clap::Args)]
 pub struct Args {
     /// SocketCAN interface the modules are on, e.g. can0 or vcan0.
+    #[arg(
+        long,
+        required_unless_present = "loopback",
+        conflicts_with = "loopback"
+    )]
+    iface: Option<String>,
+    /// No CAN interface: run the configured modules in process on the
+    /// loopback bus (as bodyschema-sim emulates them) and drive them with
+    /// the same driver, frames and log as a real robot.
     #[arg(long)]
-    iface: String,
+    loopback: bool,
+    /// With --loopback: the true model, e.g. "0z 2z 1z 3z" [default: drawn
+    /// from the seed, as bodyschema-sim --seed draws it].
+    #[arg(long, conflicts_with = "iface")]
+    truth: Option<String>,
     /// Problem file, or `embedded:NAME` for a shipped config.
     #[arg(long)]
     config: String,
@@ -30,7 +52,8 @@ pub struct Args {
     /// Write the result as JSON here.
     #[arg(long)]
     json: Option<PathBuf>,
-    /// Seed of the identifier [default: the config's simulation.seed].
+    /// Seed of the identifier (with --loopback also of the modules' truth
+    /// and encoders) [default: the config's simulation.seed].
     #[arg(long)]
     seed: Option<u64>,
     /// Identification strategy [default: the config's algorithm.strategy].
@@ -65,7 +88,101 @@ pub fn run(args: Args) -> Result<(), CliError> {
     for warning in structural_warnings(&problem) {
         eprintln!("warning: {warning}");
     }
-    let bus = SocketCan::open(&args.iface)?;
+    let (bus, modules): (Box<dyn Bus>, Option<Modules>) = match &args.iface {
+        Some(iface) => (Box::new(SocketCan::open(iface)?), None),
+        None => {
+            let modules = Modules::start(&problem, &args)?;
+            (Box::new(modules.bus.endpoint(LOOPBACK)), Some(modules))
+        }
+    };
+    let result = drive(&problem, &args, bus);
+    let truth = modules.map(Modules::stop);
+    let report = result?;
+    let truth = truth.transpose()?;
+    print_report(&problem, &args, &report);
+    if let Some(truth) = &truth {
+        let verdict = if *truth == report.model {
+            "identified"
+        } else {
+            "not identified"
+        };
+        println!("truth: {truth} ({verdict})");
+    }
+    if let Some(path) = &args.json {
+        let mut json = to_json(&problem, &report);
+        if let (Some(truth), Some(fields)) = (&truth, json.as_object_mut()) {
+            fields.insert("truth".into(), truth.to_string().into());
+            fields.insert("identified_truth".into(), (*truth == report.model).into());
+        }
+        std::fs::write(path, serde_json::to_string_pretty(&json)? + "\n")
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    if let Some(e) = &report.session.log_error {
+        return Err(format!("the frame log could not be written: {e}").into());
+    }
+    Ok(())
+}
+
+/// The name of the in-process bus, in the log and the report.
+const LOOPBACK: &str = "loopback";
+
+impl Args {
+    fn bus_name(&self) -> &str {
+        self.iface.as_deref().unwrap_or(LOOPBACK)
+    }
+}
+
+/// The emulated modules of `--loopback`: the module simulator on its own
+/// thread and its own endpoint of the in-process bus.
+struct Modules {
+    bus: LoopbackBus,
+    stop: Arc<AtomicBool>,
+    thread: JoinHandle<Result<Model, String>>,
+}
+
+impl Modules {
+    /// The modules of `problem`, with the truth and the encoder errors of
+    /// `bodyschema-sim --seed S`, S the identifier's seed.
+    fn start(problem: &Problem, args: &Args) -> Result<Modules, CliError> {
+        let seeds = TrialSeeds::new(args.seed.unwrap_or(problem.simulation.seed), 0);
+        let truth = match &args.truth {
+            Some(spec) => {
+                bodyschema_sim::parse_truth(problem, spec).map_err(|e| format!("--truth {e}"))?
+            }
+            None => trial_truth(problem, seeds.truth)?,
+        };
+        let options = SimOptions {
+            speed: args.speed,
+            rate: args.rate,
+            seed: seeds.plant,
+            mute_after: None,
+        };
+        let mut sim = Simulator::new(problem, truth, &options, Instant::now())?;
+        let bus = LoopbackBus::new();
+        let mut endpoint = bus.endpoint(LOOPBACK);
+        let stop = Arc::new(AtomicBool::new(false));
+        let flag = Arc::clone(&stop);
+        let thread = std::thread::spawn(move || {
+            bodyschema_sim::run(&mut endpoint, &mut sim, &flag)
+                .map_err(|e| format!("the emulated modules: {e}"))?;
+            Ok(*sim.truth())
+        });
+        Ok(Modules { bus, stop, thread })
+    }
+
+    /// Stops the modules; their truth.
+    fn stop(self) -> Result<Model, CliError> {
+        self.stop.store(true, Ordering::Relaxed);
+        let result = self
+            .thread
+            .join()
+            .map_err(|_| "the emulated modules' thread panicked".to_string())?;
+        Ok(result?)
+    }
+}
+
+/// Runs the driver and the identifier on `bus`.
+fn drive(problem: &Problem, args: &Args, bus: Box<dyn Bus>) -> Result<IdentifyReport, CliError> {
     let interrupt = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&interrupt);
     ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))
@@ -75,7 +192,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
             let file = std::fs::File::create(path)
                 .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
             let out: Box<dyn Write + Send> = Box::new(BufWriter::new(file));
-            Some(CandumpWriter::new(out, &args.iface))
+            Some(CandumpWriter::new(out, args.bus_name()))
         }
         None => None,
     };
@@ -104,24 +221,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
     eprintln!(
         "identify: {} on {}: waiting for {} modules",
         problem.name(),
-        args.iface,
+        args.bus_name(),
         problem.setup.robot.module_count()
     );
-    let result = identify(&problem, Box::new(bus), options);
+    let result = identify(problem, bus, options);
     bar.finish_and_clear();
-    let report = result?;
-    print_report(&problem, &args, &report);
-    if let Some(path) = &args.json {
-        std::fs::write(
-            path,
-            serde_json::to_string_pretty(&to_json(&problem, &report))? + "\n",
-        )
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
-    }
-    if let Some(e) = &report.session.log_error {
-        return Err(format!("the frame log could not be written: {e}").into());
-    }
-    Ok(())
+    Ok(result?)
 }
 
 fn print_report(problem: &Problem, args: &Args, report: &IdentifyReport) {
@@ -134,7 +239,7 @@ fn print_report(problem: &Problem, args: &Args, report: &IdentifyReport) {
     println!(
         "identify: {} on {}: {} modules found (nodes {}) in {:.2} s",
         problem.name(),
-        args.iface,
+        args.bus_name(),
         d.heartbeats.len(),
         nodes.join(","),
         d.waited.as_secs_f64()

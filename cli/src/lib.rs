@@ -1,4 +1,6 @@
-//! The command line: `simulate`, `experiment` and `identify`.
+//! The `bodyschema` command: `simulate`, `experiment` and `identify` (on
+//! a CAN bus, or `--loopback` against the module simulator in process), on
+//! top of the `bodyschema-host` library.
 
 mod experiment;
 mod identify;
