@@ -7,9 +7,10 @@
 //! others held still, touches the world or that arm itself depending on the
 //! arm's own candidate alone, so the (7!)² Baxter orders are scored as two
 //! sets of 7! = 5,040. Contact across arms is the exception: a candidate
-//! whose posed links come within the reach (the box around the links) of
-//! the other arms' likely candidates is *uncertain* for that motion and is
-//! not scored by it.
+//! whose posed capsules, grown by the contact margin, touch those of the
+//! other arms' likely candidates is *uncertain* for that
+//! motion and is not scored by it (the still candidates beyond the first
+//! [`STILL_CAPSULES`] capsules are judged by the box around their links).
 //!
 //! Scores are mismatches `m` (a byte per candidate). With a sensor that
 //! flips with probability ε, a candidate's posterior is proportional to
@@ -29,11 +30,15 @@
 //! Baxter). Between the two, a candidate is uncertain: a test the truth
 //! would only graze never counts against it. When few candidates are
 //! left, half the proposals aim at configurations where they disagree;
+//! when no motion is informative, the arm makes the one that most
+//! candidates predict free of everything, so that it gets somewhere new;
 //! after `patience` tests in a row with no informative motion, the
 //! candidates left are [`Exact::stuck`]: indistinguishable by contact.
 //!
 //! Memory: one byte per candidate of every arm (`E` in all: 10,080 for
-//! the Baxter order problem, 2,916 for its axes) plus the fixed fields;
+//! the Baxter order problem, 2,916 for its axes) plus the still arms'
+//! likely candidates (about 11 KB: a box and a weight each, and
+//! [`STILL_CAPSULES`] posed capsules; 21.7 KB in all for Baxter's order);
 //! [`Exact::observe`] and [`Exact::select`] keep [`MAX_SAMPLE`] arm slices
 //! (about 10 KB) on the stack.
 //!
@@ -42,7 +47,8 @@
 
 use crate::capacity::{MAX_ARMS, MAX_MODULES};
 use crate::collision::ScreenedWorld;
-use crate::kinematics::{Arm, JointMotions, JointVector, Model, Robot, Slot};
+use crate::collision::capsules_touch;
+use crate::kinematics::{Arm, JointMotions, JointVector, Model, PosedCapsule, Robot, Slot};
 use crate::predict::{ArmStack, Reach};
 use crate::random::{below, uniform};
 use crate::space::ModelSpace;
@@ -155,29 +161,88 @@ pub struct ExactTest {
     pub gain: f32,
 }
 
-/// The likely candidates of the still arms, posed where they are held: the
-/// reach of each with its weight, and the box around them all.
+/// Posed capsules of the still arms' likely candidates held at once; the
+/// candidates beyond them are judged by their box alone.
+const STILL_CAPSULES: usize = 64;
+
+/// One likely candidate of a still arm: the box around its posed links,
+/// its weight, and where its capsules are in [`Still::capsules`] (`None`
+/// when they did not fit).
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct StillCandidate {
+    reach: Reach,
+    weight: f32,
+    capsules: Option<(u8, u8)>,
+}
+
+/// The likely candidates of the still arms, posed where they are held, and
+/// the box around them all.
 #[derive(Clone, Debug, PartialEq)]
 struct Still {
     around: Reach,
-    each: heapless::Vec<(Reach, f32), MAX_SAMPLE>,
+    each: heapless::Vec<StillCandidate, MAX_SAMPLE>,
+    capsules: heapless::Vec<PosedCapsule, STILL_CAPSULES>,
     total: f32,
 }
 
 impl Still {
-    /// Whether the candidates within `reach` weigh at least [`NEAR_SHARE`]
-    /// of them all.
-    fn near(&self, reach: &Reach) -> bool {
+    /// Adds a candidate posed as `capsules`.
+    fn add(&mut self, capsules: &[PosedCapsule], weight: f32) -> Result<(), ()> {
+        let reach = Reach::of(capsules);
+        let start = self.capsules.len();
+        let pooled = start + capsules.len() <= STILL_CAPSULES
+            && self.capsules.extend_from_slice(capsules).is_ok();
+        let range = u8::try_from(start)
+            .ok()
+            .zip(u8::try_from(capsules.len()).ok());
+        self.each
+            .push(StillCandidate {
+                reach,
+                weight,
+                capsules: if pooled { range } else { None },
+            })
+            .map_err(|_| ())?;
+        self.around = if self.each.len() == 1 {
+            reach
+        } else {
+            self.around.union(&reach)
+        };
+        self.total += weight;
+        Ok(())
+    }
+
+    /// Whether the candidates that `capsules` (posed links of the moving
+    /// arm) may touch weigh at least [`NEAR_SHARE`] of them all: those whose
+    /// capsules touch them, or, for those not pooled, whose box does.
+    fn near(&self, capsules: &[PosedCapsule]) -> bool {
+        let reach = Reach::of(capsules);
         if reach.apart(&self.around) {
             return false;
         }
-        let within: f32 = self
-            .each
-            .iter()
-            .filter(|(r, _)| !r.apart(reach))
-            .map(|(_, w)| w)
-            .sum();
-        within >= NEAR_SHARE * self.total
+        let mut within = 0.0f32;
+        for candidate in &self.each {
+            if candidate.reach.apart(&reach) {
+                continue;
+            }
+            let touches = match candidate.capsules {
+                Some((start, len)) => {
+                    let (start, len) = (usize::from(start), usize::from(len));
+                    self.capsules
+                        .get(start..start + len)
+                        .unwrap_or_default()
+                        .iter()
+                        .any(|held| capsules.iter().any(|moving| capsules_touch(moving, held)))
+                }
+                None => true,
+            };
+            if touches {
+                within += candidate.weight;
+                if within >= NEAR_SHARE * self.total {
+                    return true;
+                }
+            }
+        }
+        false
     }
 }
 
@@ -472,7 +537,6 @@ impl<const E: usize> Exact<E> {
         q: &JointVector,
         rng: &mut dyn Rng,
     ) -> Option<Still> {
-        let motions = JointMotions::new(robot, q);
         let mut stack = ArmStack::new();
         let mut sample = heapless::Vec::new();
         let mut still: Option<Still> = None;
@@ -480,6 +544,7 @@ impl<const E: usize> Exact<E> {
             if a == moving {
                 continue;
             }
+            let motions = JointMotions::new(robot, q);
             self.likeliest(a, self.params.sample, rng, &mut sample);
             stack.reset(arm.mount);
             let mut previous = Slice::new();
@@ -489,19 +554,19 @@ impl<const E: usize> Exact<E> {
                 }
                 let slots = Self::slice(space, robot, factor, a, index);
                 let shared = shared_prefix(&previous, &slots);
-                if !stack.advance(robot, world, a as u8, &slots, shared, &motions) {
-                    let reach = Reach::of(&stack.capsules);
-                    let weight = self.weight(level);
-                    let still = still.get_or_insert_with(|| Still {
-                        around: reach,
-                        each: heapless::Vec::new(),
-                        total: 0.0,
-                    });
-                    still.around = still.around.union(&reach);
-                    still.total += weight;
-                    let _ = still.each.push((reach, weight));
+                previous = slots.clone();
+                if stack.advance(robot, world, a as u8, &slots, shared, &motions) {
+                    continue;
                 }
-                previous = slots;
+                let still = still.get_or_insert_with(|| Still {
+                    around: Reach::of(&[]),
+                    each: heapless::Vec::new(),
+                    capsules: heapless::Vec::new(),
+                    total: 0.0,
+                });
+                if still.add(&stack.capsules, self.weight(level)).is_err() {
+                    break;
+                }
             }
         }
         still
@@ -533,6 +598,10 @@ impl<const E: usize> Exact<E> {
             gain: -1.0,
         };
         let mut best_still = None;
+        // When no motion is informative: the one that the most candidates
+        // predict to be free of everything, the other arms' reach included,
+        // so that the arm gets somewhere new (a touch would bring it back).
+        let mut escape: Option<(f32, ExactTest, Option<Still>)> = None;
         let mut sample = heapless::Vec::new();
         let mut slices: heapless::Vec<Slice, MAX_SAMPLE> = heapless::Vec::new();
         let mut verdicts = [Verdict::Free; MAX_SAMPLE];
@@ -586,6 +655,15 @@ impl<const E: usize> Exact<E> {
                     }
                 }
                 let total = decided + uncertain;
+                let free = decided - touch;
+                if free > escape.as_ref().map_or(0.0, |e| e.0) * total {
+                    let test = ExactTest {
+                        target,
+                        arm: arm as u8,
+                        gain: 0.0,
+                    };
+                    escape = Some((free / total, test, still.clone()));
+                }
                 let gain = if decided > 0.0 {
                     let p = touch / decided;
                     let observed = p * (1.0 - epsilon) + (1.0 - p) * epsilon;
@@ -602,6 +680,12 @@ impl<const E: usize> Exact<E> {
                     best_still.clone_from(&still);
                 }
             }
+        }
+        if best.gain <= 0.0
+            && let Some((_, test, still)) = escape
+        {
+            self.still = still;
+            return test;
         }
         best.gain = best.gain.max(0.0);
         self.still = best_still;
@@ -892,7 +976,7 @@ impl Path<'_, '_> {
                 if touches {
                     *contact = Contact::Touches;
                 } else if let Some(still) = still
-                    && still.near(&Reach::of(&stack.capsules))
+                    && still.near(&stack.capsules)
                 {
                     *contact = Contact::Near;
                 }
