@@ -26,10 +26,12 @@ pub mod exact;
 pub mod geometry;
 pub mod identify;
 pub mod kinematics;
+pub mod params;
 pub mod plant;
 pub mod predict;
 pub mod random;
 pub mod select;
+pub mod sensor;
 pub mod space;
 #[cfg(test)]
 mod testing;
