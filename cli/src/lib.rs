@@ -6,6 +6,7 @@ mod experiment;
 mod identify;
 mod simulate;
 
+use bodyschema_host::simulate::NoiseOverride;
 use clap::{Parser, Subcommand};
 use std::io::IsTerminal;
 use std::time::{Duration, Instant};
@@ -143,24 +144,12 @@ pub struct NoiseArgs {
 }
 
 impl NoiseArgs {
-    /// The rates given, checked: an error names the flag.
-    pub fn overrides(self) -> Result<bodyschema_host::simulate::NoiseOverride, CliError> {
-        for (flag, rate) in [
-            ("--false-contact-rate", self.false_contact_rate),
-            ("--missed-contact-rate", self.missed_contact_rate),
-        ] {
-            if let Some(rate) = rate
-                && !(0.0..=1.0).contains(&rate)
-            {
-                return Err(
-                    format!("{flag}: expected a probability from 0 to 1, found {rate}").into(),
-                );
-            }
-        }
-        Ok(bodyschema_host::simulate::NoiseOverride {
-            false_contact_rate: self.false_contact_rate,
-            missed_contact_rate: self.missed_contact_rate,
-        })
+    /// The rates given, checked: an error names the flag and its value.
+    pub fn overrides(self) -> Result<NoiseOverride, CliError> {
+        Ok(NoiseOverride::from_flags(
+            self.false_contact_rate,
+            self.missed_contact_rate,
+        )?)
     }
 }
 

@@ -1,12 +1,11 @@
 //! `bodyschema-sim --iface vcan0 --config configs/baxter-order.toml
 //! [--truth SPEC | --seed S] [--rate HZ] [--speed S]`
 
-use bodyschema_core::plant::SensorNoise;
 use bodyschema_host::bus::timing::SpeedFactor;
 use bodyschema_host::bus::{Bus, SocketCan};
 use bodyschema_host::config::Problem;
 use bodyschema_host::seeds::TrialSeeds;
-use bodyschema_host::simulate::trial_truth;
+use bodyschema_host::simulate::{NoiseOverride, trial_truth};
 use bodyschema_sim::{SimOptions, Simulator, parse_truth, run};
 use clap::Parser;
 use std::process::ExitCode;
@@ -46,11 +45,11 @@ struct Args {
     #[arg(long, value_name = "NODE:N")]
     reboot_after: Option<String>,
     /// Chance that a test's collision sensor reports a contact on a free
-    /// move, 0 to 1 [default: 0].
+    /// move, 0 to 1 [default: the config's simulation.false_contact_rate].
     #[arg(long, value_name = "P")]
     false_contact_rate: Option<f32>,
     /// Chance that a test's collision sensor misses a contact, 0 to 1
-    /// [default: 0].
+    /// [default: the config's simulation.missed_contact_rate].
     #[arg(long, value_name = "P")]
     missed_contact_rate: Option<f32>,
 }
@@ -77,7 +76,7 @@ fn main() -> ExitCode {
 }
 
 fn run_main(args: Args) -> Result<(), String> {
-    let problem = Problem::load(&args.config).map_err(|e| e.to_string())?;
+    let mut problem = Problem::load(&args.config).map_err(|e| e.to_string())?;
     let seed = args.seed.unwrap_or(problem.simulation.seed);
     let seeds = TrialSeeds::new(seed, 0);
     let truth = match &args.truth {
@@ -86,14 +85,11 @@ fn run_main(args: Args) -> Result<(), String> {
     };
     let mute_after = node_count("mute-after", args.mute_after.as_ref())?;
     let reboot_after = node_count("reboot-after", args.reboot_after.as_ref())?;
-    let false_contact = args.false_contact_rate.unwrap_or(0.0);
-    let missed_contact = args.missed_contact_rate.unwrap_or(0.0);
-    let noise = SensorNoise::new(false_contact, missed_contact).map_err(|_| {
-        format!(
-            "--false-contact-rate {false_contact} / --missed-contact-rate {missed_contact}: \
-             expected numbers from 0 to 1"
-        )
-    })?;
+    NoiseOverride::from_flags(args.false_contact_rate, args.missed_contact_rate)?
+        .apply(&mut problem);
+    let noise = problem
+        .sensor_noise()
+        .map_err(|(key, message)| format!("{key}: {message}"))?;
     let options = SimOptions {
         speed: args.speed,
         rate: args.rate,

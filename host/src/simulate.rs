@@ -55,6 +55,28 @@ pub struct NoiseOverride {
 }
 
 impl NoiseOverride {
+    /// The rates of `--false-contact-rate` and `--missed-contact-rate`,
+    /// checked: an error names the flag and its value.
+    pub fn from_flags(
+        false_contact_rate: Option<f32>,
+        missed_contact_rate: Option<f32>,
+    ) -> Result<NoiseOverride, String> {
+        for (flag, rate) in [
+            ("--false-contact-rate", false_contact_rate),
+            ("--missed-contact-rate", missed_contact_rate),
+        ] {
+            if let Some(rate) = rate
+                && !(0.0..=1.0).contains(&rate)
+            {
+                return Err(format!("{flag} {rate}: expected a probability from 0 to 1"));
+            }
+        }
+        Ok(NoiseOverride {
+            false_contact_rate,
+            missed_contact_rate,
+        })
+    }
+
     /// Sets the given rates in `problem`.
     pub fn apply(self, problem: &mut Problem) {
         if let Some(rate) = self.false_contact_rate {

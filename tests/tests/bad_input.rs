@@ -1,10 +1,12 @@
 //! Bad command-line input is refused before anything runs, and the error
 //! names the flag, not a config key: trial counts, outputs that cannot be
-//! written, overrides out of range, `bodyschema-sim --rate 0`.
+//! written, overrides out of range, `bodyschema-sim --rate 0`, collision
+//! sensor error rates that are not probabilities.
 
 use bodyschema_host::bus::timing::SpeedFactor;
 use bodyschema_host::config::Problem;
 use bodyschema_host::robot::{BusOverrides, DriverConfig};
+use bodyschema_host::simulate::NoiseOverride;
 use bodyschema_sim::{SimOptions, Simulator, parse_truth};
 use bodyschema_tests::refused;
 use std::time::Instant;
@@ -114,4 +116,37 @@ fn the_simulators_rate_flag_is_blamed_for_its_own_value() {
             "{message}"
         );
     }
+}
+
+#[test]
+fn collision_sensor_rates_out_of_range_blame_the_flag() {
+    for command in [
+        &["simulate", "--config", "embedded:arm4-order.toml"][..],
+        &["experiment", "table2"][..],
+    ] {
+        for flag in ["--false-contact-rate", "--missed-contact-rate"] {
+            for value in ["1.5", "-0.1", "NaN"] {
+                let given = format!("{flag}={value}");
+                let args: Vec<&str> = command.iter().copied().chain([given.as_str()]).collect();
+                let message = refused(&args);
+                assert!(
+                    message.starts_with(&format!(
+                        "{flag} {value}: expected a probability from 0 to 1"
+                    )),
+                    "{args:?}: {message}"
+                );
+            }
+        }
+    }
+    // `bodyschema-sim` checks its flags with the same function.
+    let error = NoiseOverride::from_flags(Some(0.01), Some(2.0)).unwrap_err();
+    assert!(
+        error.starts_with("--missed-contact-rate 2: expected a probability from 0 to 1"),
+        "{error}"
+    );
+    let ok = NoiseOverride::from_flags(None, Some(0.02)).unwrap();
+    let mut problem = Problem::load("embedded:arm4-order.toml").unwrap();
+    ok.apply(&mut problem);
+    let noise = problem.sensor_noise().unwrap();
+    assert_eq!((noise.false_contact(), noise.missed_contact()), (0.0, 0.02));
 }

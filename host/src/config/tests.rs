@@ -379,6 +379,40 @@ fn parameters_that_would_run_for_ever_are_refused_with_their_bound() {
 }
 
 #[test]
+fn collision_sensor_error_rates_must_be_probabilities() {
+    for (i, (key, value)) in [
+        ("false_contact_rate", "1.5"),
+        ("missed_contact_rate", "-0.01"),
+        ("false_contact_rate", "nan"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let problem = shipped_problem().replacen(
+            "plant_increment = 0.01",
+            &format!("plant_increment = 0.01\n{key} = {value}"),
+            1,
+        );
+        let error = load_error(&format!("noise-{i}"), &problem, None);
+        assert_eq!(error.key, format!("simulation.{key}"), "{error}");
+        assert!(error.message.contains("probability"), "{error}");
+        assert_eq!(error.line, Some(line_of(&problem, &format!("{key} ="))));
+    }
+    let problem = shipped_problem().replacen(
+        "plant_increment = 0.01",
+        "plant_increment = 0.01\nfalse_contact_rate = 0.02\nmissed_contact_rate = 0.05",
+        1,
+    );
+    let path = write("noise-ok", &problem, None);
+    let loaded = Problem::load(path.to_str().unwrap()).unwrap();
+    let noise = loaded.sensor_noise().unwrap();
+    assert_eq!(
+        (noise.false_contact(), noise.missed_contact()),
+        (0.02, 0.05)
+    );
+}
+
+#[test]
 fn capacities_are_checked_at_load_and_name_their_key() {
     // Above the host's population capacity.
     let problem = shipped_problem()
