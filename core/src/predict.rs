@@ -91,10 +91,15 @@ impl<const P: usize> ArmPlan<P> {
                 let shared = previous.map_or(0, |p| {
                     p.iter().zip(current).take_while(|(a, b)| a == b).count()
                 });
-                let _ = plan.distinct.push(Distinct {
+                // One entry per member at most, and `order` holds at most P
+                // members: never refused.
+                let distinct = Distinct {
                     first: index as u16,
                     shared: shared as u8,
-                });
+                };
+                if plan.distinct.push(distinct).is_err() {
+                    break;
+                }
                 previous = Some(current);
             }
             if let Some(slice) = plan.slice_of.get_mut(usize::from(member)) {
@@ -208,7 +213,11 @@ impl ArmStack {
                         self.valid = position;
                         return true;
                     }
-                    let _ = self.capsules.push(posed);
+                    // MAX_CAPSULES is MAX_MODULES links of MAX_LINK_CAPSULES
+                    // capsules each: never refused.
+                    if self.capsules.push(posed).is_err() {
+                        break;
+                    }
                 }
                 frame *= module.link.to_next;
             }
@@ -337,10 +346,12 @@ impl<'a, const P: usize, const C: usize> Predictor<'a, P, C> {
     pub fn plan(&mut self, members: &[u16]) {
         self.members = members.iter().copied().take(P).collect();
         self.arms.clear();
+        // A robot has at most MAX_ARMS arms: never refused.
         for arm in self.robot.arms() {
-            let _ = self
-                .arms
-                .push(ArmPlan::new(self.models, &self.members, arm));
+            let plan = ArmPlan::new(self.models, &self.members, arm);
+            if self.arms.push(plan).is_err() {
+                break;
+            }
         }
         // Most distinct slices: posed last, so never pooled.
         self.last = (0..self.arms.len())

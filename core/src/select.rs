@@ -83,7 +83,10 @@ impl Proposal {
                     .joint
                     .clamp(*value + params.sensor.sample(module.joint.accuracy, rng));
             }
-            let _ = samples.push(sample);
+            // The loop runs at most MAX_SAMPLES times: never refused.
+            if samples.push(sample).is_err() {
+                break;
+            }
         }
         Proposal { target, samples }
     }
@@ -106,7 +109,11 @@ impl CheckPoints {
             // End point first: it is the likeliest to touch.
             for k in (1..=per_sample).rev() {
                 let point = q0.lerp(sample, k as f32 / per_sample as f32);
-                let _ = motions.push(JointMotions::new(robot, &point));
+                // At most MAX_SAMPLES samples of at most MAX_PATH_CHECKS
+                // points each: never refused.
+                if motions.push(JointMotions::new(robot, &point)).is_err() {
+                    break;
+                }
             }
         }
         CheckPoints {

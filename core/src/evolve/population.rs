@@ -22,14 +22,12 @@ impl<const P: usize> Population<P> {
 
     /// Appends a model with zero error; `false` when full.
     pub fn push(&mut self, model: Model, rank: u64) -> bool {
-        if self.models.is_full() {
-            return false;
-        }
-        let _ = self.models.push(model);
-        let _ = self.ranks.push(rank);
-        let _ = self.error.push(0.0);
-        let _ = self.misses.push(0);
-        true
+        // The four vectors always have one length: either the first push
+        // is refused (full) or all four succeed.
+        self.models.push(model).is_ok()
+            && self.ranks.push(rank).is_ok()
+            && self.error.push(0.0).is_ok()
+            && self.misses.push(0).is_ok()
     }
 
     pub fn clear(&mut self) {

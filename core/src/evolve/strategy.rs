@@ -57,7 +57,10 @@ pub fn evolve<S: ModelSpace + ?Sized, const P: usize, const B: usize>(
     let mut remaining: heapless::Vec<u16, P> = (0..size as u16)
         .filter(|&i| usize::from(i) != fittest)
         .collect();
-    let _ = chosen.push(fittest as u16);
+    // `chosen` holds at most `parents <= size <= P` slots: never refused.
+    if chosen.push(fittest as u16).is_err() {
+        return;
+    }
     while chosen.len() < parents && !remaining.is_empty() {
         // Entrants: the first `entrants` of `remaining` after a partial shuffle.
         let entrants = params.tournament.clamp(1, remaining.len());
@@ -76,7 +79,9 @@ pub fn evolve<S: ModelSpace + ?Sized, const P: usize, const B: usize>(
                 }
             })
             .unwrap_or(0);
-        let _ = chosen.push(remaining.swap_remove(winner));
+        if chosen.push(remaining.swap_remove(winner)).is_err() {
+            break;
+        }
     }
 
     let old = core::mem::take(population);
@@ -118,7 +123,13 @@ pub fn evolve<S: ModelSpace + ?Sized, const P: usize, const B: usize>(
                     fallback.get_or_insert((child, rank));
                     continue;
                 }
-                let _ = bank.insert(rank);
+                // Never refused: the identifier is built only with a bank
+                // that holds every model a run may examine. A full bank
+                // would end the children here, unrecorded models being
+                // ones that could be examined twice.
+                if bank.insert(rank).is_err() {
+                    break 'parents;
+                }
                 population.push(child, rank);
                 admitted = true;
                 break;

@@ -105,7 +105,12 @@ pub fn pose_robot(robot: &Robot, model: &Model, motions: &JointMotions, out: &mu
             };
             let joint_axis = frame.rotation * slot.axis.unit();
             frame *= motions.motion(robot.joint_index(position, slot), slot.axis);
-            let _ = out.joint_frames.push((frame, joint_axis));
+            // A model has at most MAX_MODULES positions, a link at most
+            // MAX_LINK_CAPSULES capsules (MAX_CAPSULES is their product) and
+            // a robot at most MAX_ARMS arms: no push here is ever refused.
+            if out.joint_frames.push((frame, joint_axis)).is_err() {
+                return;
+            }
             let in_arm = (position - arm.positions().start) as u8;
             for capsule in &module.link.capsules {
                 let capsule = capsule.transformed(&frame);
@@ -115,10 +120,14 @@ pub fn pose_robot(robot: &Robot, model: &Model, motions: &JointMotions, out: &mu
                     arm: arm_index as u8,
                     position: in_arm,
                 };
-                let _ = out.capsules.push(posed);
+                if out.capsules.push(posed).is_err() {
+                    return;
+                }
             }
             frame *= module.link.to_next;
         }
-        let _ = out.tips.push(frame);
+        if out.tips.push(frame).is_err() {
+            return;
+        }
     }
 }

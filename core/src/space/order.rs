@@ -30,7 +30,8 @@ impl OrderSpace {
             let (first, len) = (usize::from(arm.first), usize::from(arm.len));
             let count = factorial(len).ok_or(SpaceError::TooLarge)?;
             size = size.checked_mul(count).ok_or(SpaceError::TooLarge)?;
-            let _ = arms.push((first, len));
+            // A robot has at most MAX_ARMS arms, so this is never refused.
+            arms.push((first, len)).map_err(|_| SpaceError::TooLarge)?;
         }
         if size <= 1 {
             return Err(SpaceError::Empty);
