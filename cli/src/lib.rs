@@ -1,7 +1,8 @@
-//! The `bodyschema` command: `simulate`, `experiment` and `identify` (on
-//! a CAN bus, or `--loopback` against the module simulator in process), on
-//! top of the `bodyschema-host` library.
+//! The `bodyschema` command: `simulate`, `experiment`, `identify` (on a
+//! CAN bus, or `--loopback` against the module simulator in process) and
+//! `check`, on top of the `bodyschema-host` library.
 
+mod check;
 mod experiment;
 mod identify;
 mod simulate;
@@ -30,6 +31,10 @@ enum Command {
     /// Identify the robot on a CAN bus: discover the modules, stream the
     /// identifier's tests as setpoints, print the model.
     Identify(identify::Args),
+    /// Check a robot and problem before any motion: whether the start pose
+    /// is free, how far the arms reach, how often random motions make
+    /// contact, and which candidates no motion tried tells apart.
+    Check(check::Args),
 }
 
 /// An error for the user: printed as `error: ...`, exit status 1.
@@ -41,6 +46,7 @@ impl Cli {
             Command::Simulate(args) => simulate::run(args),
             Command::Experiment(args) => experiment::run(args),
             Command::Identify(args) => identify::run(args),
+            Command::Check(args) => check::run(args),
         }
     }
 }
