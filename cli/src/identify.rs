@@ -142,7 +142,8 @@ struct Modules {
 
 impl Modules {
     /// The modules of `problem`, with the truth and the encoder errors of
-    /// `bodyschema-sim --seed S`, S the identifier's seed.
+    /// `bodyschema-sim --seed S`, S the identifier's seed, and the
+    /// collision-sensor error rates of the problem file.
     fn start(problem: &Problem, args: &Args) -> Result<Modules, CliError> {
         let seeds = TrialSeeds::new(args.seed.unwrap_or(problem.simulation.seed), 0);
         let truth = match &args.truth {
@@ -156,6 +157,11 @@ impl Modules {
             rate: args.rate,
             seed: seeds.plant,
             mute_after: None,
+            reboot_after: None,
+            // The problem file's collision-sensor error rates.
+            noise: problem
+                .sensor_noise()
+                .map_err(|(key, message)| format!("{key}: {message}"))?,
         };
         let mut sim = Simulator::new(problem, truth, &options, Instant::now())?;
         let bus = LoopbackBus::new();

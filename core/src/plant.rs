@@ -8,6 +8,16 @@
 //! on their encoders, so after a free move the encoder reads the command and
 //! the true position is off by an error drawn from the sensor PDF.
 //!
+//! The collision sensor may be wrong ([`SensorNoise`]): on a free move it
+//! may fire anyway (a false contact, at a uniformly drawn point of the
+//! path, where the arm stops and goes back as after a real one), and on a
+//! move that touches it may stay silent (a missed contact: the obstacle
+//! stops the arm, which goes back to its start, but the verdict reads
+//! free). Either way only the verdict is wrong: the reading is where the
+//! arm really is. The errors come from a stream of their own, drawn on
+//! every move, so the encoder errors and the moves of a seeded run do not
+//! depend on the rates.
+//!
 //! Not here: timing, velocities, the bus. The module simulator adds those.
 
 use crate::collision::model_collides;
@@ -29,6 +39,8 @@ pub enum PlantError {
     StartOutsideLimits,
     /// The increment is not a finite number of at least [`MIN_INCREMENT`].
     BadIncrement,
+    /// A sensor error rate is not a probability.
+    BadNoiseRate,
 }
 
 impl core::fmt::Display for PlantError {
@@ -39,14 +51,56 @@ impl core::fmt::Display for PlantError {
             }
             PlantError::StartOutsideLimits => "the start configuration is outside the joint limits",
             PlantError::BadIncrement => "the plant increment must be at least 0.0001",
+            PlantError::BadNoiseRate => "a sensor error rate must be a number from 0 to 1",
         })
+    }
+}
+
+/// How often the collision sensor is wrong: the probability that a free
+/// move reports a contact (`false_contact`) and that a move that touches
+/// reports none (`missed_contact`), each move drawn independently.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SensorNoise {
+    false_contact: f32,
+    missed_contact: f32,
+}
+
+impl SensorNoise {
+    /// A perfect sensor.
+    pub const NONE: SensorNoise = SensorNoise {
+        false_contact: 0.0,
+        missed_contact: 0.0,
+    };
+
+    /// Errors: a rate that is not in `0..=1`.
+    pub fn new(false_contact: f32, missed_contact: f32) -> Result<SensorNoise, PlantError> {
+        let probability = |p: f32| (0.0..=1.0).contains(&p);
+        if probability(false_contact) && probability(missed_contact) {
+            Ok(SensorNoise {
+                false_contact,
+                missed_contact,
+            })
+        } else {
+            Err(PlantError::BadNoiseRate)
+        }
+    }
+
+    pub fn false_contact(&self) -> f32 {
+        self.false_contact
+    }
+
+    pub fn missed_contact(&self) -> f32 {
+        self.missed_contact
     }
 }
 
 /// What one move did.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MoveResult {
+    /// What the collision sensor reported.
     pub collided: bool,
+    /// Whether that report is wrong (a false or a missed contact).
+    pub sensor_error: bool,
     /// The encoder reading once the robot has stopped.
     pub reading: JointVector,
     /// Joint-space distance travelled, there and back after a contact.
@@ -63,8 +117,13 @@ pub struct Plant {
     increment: f32,
     sensor: SensorPdf,
     rng: Xoshiro256PlusPlus,
+    noise: SensorNoise,
+    noise_rng: Xoshiro256PlusPlus,
     scratch: PosedRobot,
 }
+
+/// Mixed into the seed of the sensor-error stream.
+const NOISE_STREAM: u64 = 0x6e01_5e5e_75a1_f11d;
 
 impl Plant {
     /// A robot at rest whose encoders read `start` (taken as exact there).
@@ -92,12 +151,24 @@ impl Plant {
             increment,
             sensor,
             rng: Xoshiro256PlusPlus::seed_from_u64(seed),
+            noise: SensorNoise::NONE,
+            noise_rng: Xoshiro256PlusPlus::seed_from_u64(seed ^ NOISE_STREAM),
             scratch: PosedRobot::default(),
         };
         if plant.in_contact(&start) {
             return Err(PlantError::StartInCollision);
         }
         Ok(plant)
+    }
+
+    /// The same robot with a collision sensor that errs at these rates.
+    pub fn with_noise(mut self, noise: SensorNoise) -> Plant {
+        self.noise = noise;
+        self
+    }
+
+    pub fn noise(&self) -> SensorNoise {
+        self.noise
     }
 
     /// Whether the true robot at true joint positions `q` touches anything.
@@ -133,26 +204,42 @@ impl Plant {
             .map(|(a, b)| libm::fabsf(a - b))
             .fold(0.0f32, f32::max);
         let steps = libm::ceilf(largest_step / self.increment).max(1.0) as u32;
-        for k in 1..=steps {
-            let fraction = k as f32 / steps as f32;
-            if self.in_contact(&start.lerp(&true_target, fraction)) {
-                // Stop, then servo back to the start reading: there and back
-                // over `fraction` of the commanded move, measured like a free
-                // move (reading to command).
-                return MoveResult {
-                    collided: true,
-                    reading: self.reading,
-                    travelled: 2.0 * fraction * self.reading.distance(&command),
-                };
+        // Drawn on every move, whatever the rates.
+        let error_draw = crate::random::unit(&mut self.noise_rng);
+        let false_at = 1.0 - crate::random::unit(&mut self.noise_rng);
+        let contact = (1..=steps)
+            .map(|k| k as f32 / steps as f32)
+            .find(|&fraction| self.in_contact(&start.lerp(&true_target, fraction)));
+        // Stopped at `fraction` of the move, then servoed back to the start
+        // reading: there and back over `fraction` of the commanded move,
+        // measured like a free move (reading to command).
+        let back = |plant: &Plant, fraction: f32, collided: bool| MoveResult {
+            collided,
+            sensor_error: false,
+            reading: plant.reading,
+            travelled: 2.0 * fraction * plant.reading.distance(&command),
+        };
+        match contact {
+            Some(fraction) if error_draw < self.noise.missed_contact => MoveResult {
+                sensor_error: true,
+                ..back(self, fraction, false)
+            },
+            Some(fraction) => back(self, fraction, true),
+            None if error_draw < self.noise.false_contact => MoveResult {
+                sensor_error: true,
+                ..back(self, false_at, true)
+            },
+            None => {
+                let travelled = self.reading.distance(&command);
+                self.position = true_target;
+                self.reading = command;
+                MoveResult {
+                    collided: false,
+                    sensor_error: false,
+                    reading: command,
+                    travelled,
+                }
             }
-        }
-        let travelled = self.reading.distance(&command);
-        self.position = true_target;
-        self.reading = command;
-        MoveResult {
-            collided: false,
-            reading: command,
-            travelled,
         }
     }
 

@@ -9,7 +9,7 @@
 use bodyschema_core::kinematics::Model;
 use bodyschema_core::wire::{Message, NodeId};
 use bodyschema_host::bus::timing::SpeedFactor;
-use bodyschema_host::bus::{Bus, Frame, LoopbackBus, extended_frame};
+use bodyschema_host::bus::{Bus, Faults, Frame, LoopbackBus, extended_frame};
 use bodyschema_host::config::Problem;
 use bodyschema_host::robot::{IdentifyError, IdentifyOptions, IdentifyReport, identify};
 use bodyschema_host::seeds::TrialSeeds;
@@ -64,7 +64,7 @@ pub fn sim_options(seed: u64) -> SimOptions {
         speed: speed(),
         rate: None,
         seed: TrialSeeds::new(seed, 0).plant,
-        mute_after: None,
+        ..SimOptions::default()
     }
 }
 
@@ -95,13 +95,27 @@ pub struct Rig {
 impl Rig {
     /// Starts the simulator of `problem` with `truth` on a new bus.
     pub fn new(problem: &Problem, truth: Model, options: &SimOptions) -> Rig {
+        Rig::with_faults(problem, truth, options, None)
+    }
+
+    /// The same, with the simulator's endpoint injecting `faults` into
+    /// what it sends.
+    pub fn with_faults(
+        problem: &Problem,
+        truth: Model,
+        options: &SimOptions,
+        faults: Option<Faults>,
+    ) -> Rig {
         let bus = LoopbackBus::new();
         let stop = Arc::new(AtomicBool::new(false));
         let mut sim = match Simulator::new(problem, truth, options, Instant::now()) {
             Ok(sim) => sim,
             Err(e) => panic!("{e}"),
         };
-        let mut endpoint = bus.endpoint("loopback");
+        let mut endpoint = match faults {
+            Some(faults) => bus.faulty_endpoint("loopback", faults),
+            None => bus.endpoint("loopback"),
+        };
         let flag = Arc::clone(&stop);
         let handle = std::thread::spawn(move || {
             if let Err(e) = bodyschema_sim::run(&mut endpoint, &mut sim, &flag) {
@@ -128,6 +142,11 @@ impl Rig {
     /// An endpoint for the host.
     pub fn host(&self) -> Box<dyn Bus> {
         Box::new(self.bus.endpoint("loopback"))
+    }
+
+    /// An endpoint for the host that injects `faults` into what it sends.
+    pub fn faulty_host(&self, faults: Faults) -> Box<dyn Bus> {
+        Box::new(self.bus.faulty_endpoint("loopback", faults))
     }
 
     /// A station that records every frame on the bus until the rig stops.

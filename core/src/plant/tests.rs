@@ -134,6 +134,95 @@ fn travelled_to_a_contact_is_measured_from_where_the_robot_is() {
     assert!(offsets > 5, "premise: readings off the true position");
 }
 
+/// Alternating free moves (between -1.0 and -0.5, far from the ball)
+/// and moves into the ball, on a plant with these rates: how many of
+/// each kind the sensor got wrong, out of `moves` each.
+fn sensor_errors(noise: SensorNoise, seed: u64, moves: usize) -> (usize, usize) {
+    let mut plant = plant(0.01, -1.0, seed).with_noise(noise);
+    let (mut false_contacts, mut missed) = (0, 0);
+    for _ in 0..moves {
+        let start = *plant.reading();
+        let position = *plant.position();
+        let free = plant.execute(&q(&[-1.5 - start.get(0)]));
+        assert_eq!(free.sensor_error, free.collided, "a free move");
+        if free.collided {
+            false_contacts += 1;
+            assert_eq!(free.reading, start, "back at the start");
+            assert_eq!(plant.position(), &position);
+            assert!(free.travelled > 0.0 && free.travelled <= 2.0 * 0.5 + 1e-4);
+        }
+        let start = *plant.reading();
+        let position = *plant.position();
+        let touching = plant.execute(&q(&[1.5]));
+        assert_eq!(touching.sensor_error, !touching.collided, "a touching move");
+        missed += usize::from(touching.sensor_error);
+        // Touching or not as far as the sensor tells, the obstacle
+        // stopped the arm and it went back.
+        assert_eq!(touching.reading, start);
+        assert_eq!(plant.position(), &position);
+    }
+    (false_contacts, missed)
+}
+
+#[test]
+fn a_perfect_sensor_is_never_wrong() {
+    assert_eq!(SensorNoise::default(), SensorNoise::NONE);
+    for seed in 0..5 {
+        assert_eq!(sensor_errors(SensorNoise::NONE, seed, 200), (0, 0));
+    }
+    let always = SensorNoise::new(1.0, 1.0).unwrap();
+    assert_eq!(sensor_errors(always, 3, 200), (200, 200));
+}
+
+#[test]
+fn sensor_errors_come_at_their_rates() {
+    // 2,000 moves of each kind: the standard deviation of a count at
+    // rate p is sqrt(2000 p (1 - p)); the margin is 5 of them.
+    let moves = 2000;
+    for (false_rate, missed_rate) in [(0.1f32, 0.0f32), (0.0, 0.05), (0.02, 0.3)] {
+        let noise = SensorNoise::new(false_rate, missed_rate).unwrap();
+        let (false_contacts, missed) = sensor_errors(noise, 11, moves);
+        for (count, rate) in [(false_contacts, false_rate), (missed, missed_rate)] {
+            let expected = moves as f64 * f64::from(rate);
+            let margin = 5.0 * (expected * (1.0 - f64::from(rate))).sqrt();
+            assert!(
+                (count as f64 - expected).abs() <= margin,
+                "{count} errors at rate {rate} in {moves} moves"
+            );
+        }
+    }
+}
+
+#[test]
+fn sensor_errors_are_seeded_and_leave_the_encoder_errors_alone() {
+    let noise = SensorNoise::new(0.2, 0.2).unwrap();
+    let run = |noise: SensorNoise, seed: u64| {
+        let mut plant = plant(0.05, 0.0, seed).with_noise(noise);
+        (0..100)
+            .map(|k| plant.execute(&q(&[if k % 3 == 0 { 1.5 } else { -0.1 * k as f32 }])))
+            .collect::<std::vec::Vec<_>>()
+    };
+    assert_eq!(run(noise, 4), run(noise, 4), "reproducible");
+    assert_ne!(run(noise, 4), run(noise, 5));
+    // Every move the sensor got right is the very move of a perfect
+    // sensor until the first error; the free moves' end positions
+    // come from the same encoder stream.
+    let (noisy, clean) = (run(noise, 4), run(SensorNoise::NONE, 4));
+    let first_error = noisy.iter().position(|m| m.sensor_error).unwrap();
+    assert!(first_error > 0, "premise: a correct move before an error");
+    assert_eq!(noisy[..first_error], clean[..first_error]);
+}
+
+#[test]
+fn noise_rates_must_be_probabilities() {
+    for bad in [-0.1, 1.01, f32::NAN, f32::INFINITY] {
+        assert_eq!(SensorNoise::new(bad, 0.0), Err(PlantError::BadNoiseRate));
+        assert_eq!(SensorNoise::new(0.0, bad), Err(PlantError::BadNoiseRate));
+    }
+    let noise = SensorNoise::new(0.0, 1.0).unwrap();
+    assert_eq!((noise.false_contact(), noise.missed_contact()), (0.0, 1.0));
+}
+
 #[test]
 fn new_refuses_bad_starts_and_increments() {
     let (robot, world) = swing(0.01);

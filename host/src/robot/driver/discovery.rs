@@ -3,9 +3,9 @@
 //! limits, clear latched faults, request and check the info frames, then
 //! prime the control loop with one hold tick.
 
-use super::{Discovery, Driver, DriverError, Event, NodeStatus, Phase};
+use super::{Discovery, Driver, DriverError, Event, NodeStatus, Phase, RETRIES};
 use bodyschema_core::wire::{self, Message, Target};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 impl Driver {
     pub(super) fn missing(&self, seen: impl Fn(&NodeStatus) -> bool) -> Vec<String> {
@@ -63,8 +63,13 @@ impl Driver {
                 target: Target::All,
             });
             let deadline = now + self.cfg.reply_timeout;
-            self.phase = Phase::Querying { deadline };
-            return Some(deadline);
+            let retry_at = now + self.retry_interval();
+            self.phase = Phase::Querying {
+                deadline,
+                retry_at,
+                retries: 0,
+            };
+            return Some(retry_at);
         }
         if now >= timeout_at {
             self.abort(DriverError::Discovery {
@@ -77,7 +82,18 @@ impl Driver {
         Some(timeout_at)
     }
 
-    pub(super) fn poll_query(&mut self, now: Instant, deadline: Instant) -> Option<Instant> {
+    /// How long a tick or the info request waits before it is repeated.
+    pub(super) fn retry_interval(&self) -> Duration {
+        self.cfg.reply_timeout / (RETRIES + 1)
+    }
+
+    pub(super) fn poll_query(
+        &mut self,
+        now: Instant,
+        deadline: Instant,
+        retry_at: Instant,
+        retries: u32,
+    ) -> Option<Instant> {
         if self.nodes.iter().all(|n| n.info.is_some()) {
             for (index, status) in self.nodes.iter().enumerate() {
                 let (Some(info), Some(spec)) = (&status.info, self.cfg.modules.get(index)) else {
@@ -123,6 +139,38 @@ impl Driver {
             self.abort(DriverError::NoInfo { missing });
             return None;
         }
-        Some(deadline)
+        if now >= retry_at && retries < RETRIES {
+            // The clear fault may have been lost too: both again, to the
+            // modules that have not answered.
+            let silent: Vec<_> = self
+                .cfg
+                .modules
+                .iter()
+                .zip(&self.nodes)
+                .filter(|(_, n)| n.info.is_none())
+                .map(|(m, _)| m.node)
+                .collect();
+            for node in silent {
+                self.send(Message::ClearFault {
+                    target: Target::Node(node),
+                });
+                self.send(Message::InfoRequest {
+                    target: Target::Node(node),
+                });
+                self.stats.retransmitted += 1;
+            }
+            let retry_at = now + self.retry_interval();
+            self.phase = Phase::Querying {
+                deadline,
+                retry_at,
+                retries: retries + 1,
+            };
+            return Some(retry_at.min(deadline));
+        }
+        Some(if retries < RETRIES {
+            retry_at.min(deadline)
+        } else {
+            deadline
+        })
     }
 }

@@ -59,6 +59,8 @@ pub struct Stats {
     pub unknown_node: u64,
     /// State replies that do not answer the outstanding tick.
     pub stale_replies: u64,
+    /// Setpoints and info requests sent again for want of a reply.
+    pub retransmitted: u64,
     /// Valid host commands from another sender on the bus.
     pub foreign_commands: u64,
 }

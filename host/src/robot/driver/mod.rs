@@ -20,8 +20,17 @@
 //! millisecond), so that the modules' watchdogs stay fed while the
 //! identifier computes the next test.
 //!
-//! Any failure (a module silent, lost, faulted, a target not reached, an
-//! abort from outside) queues the emergency stop and ends the driver.
+//! A lost frame costs a retry, not the run: a tick whose replies are not
+//! all in after a quarter of the reply timeout sends its setpoints again,
+//! with the same sequence number, to every module (a module answers a
+//! repeat without moving, and its watchdog stays fed), up to [`RETRIES`]
+//! times; the info request at discovery is repeated the same way.
+//! Duplicated and late replies are counted as stale and ignored.
+//!
+//! Any failure (a module silent, lost, faulted, restarted, a target not
+//! reached, an abort from outside) queues the emergency stop, three times
+//! over so that a lost frame does not leave a module running, and ends the
+//! driver.
 //!
 //! - [`event`]: what comes out besides frames: events, reports, counters;
 //! - [`error`]: why the driver stopped;
@@ -49,6 +58,13 @@ use motion::Motion;
 use std::collections::{BTreeSet, VecDeque};
 use std::time::Instant;
 
+/// Repeats of a tick's setpoints (and of the info request) before the
+/// reply timeout ends the run.
+pub const RETRIES: u32 = 3;
+
+/// Copies of the emergency stop sent on a failure.
+const EMERGENCY_STOP_COPIES: usize = 3;
+
 #[derive(Debug, Clone, Default)]
 struct NodeStatus {
     last_heartbeat: Option<Instant>,
@@ -64,12 +80,21 @@ struct NodeStatus {
 struct Tick {
     sequence: u16,
     sent_at: Instant,
+    /// When the setpoints go again to the modules that have not answered.
+    retry_at: Instant,
+    retries: u32,
 }
 
 #[derive(Debug, Clone)]
 enum Phase {
-    Discovering { complete_at: Option<Instant> },
-    Querying { deadline: Instant },
+    Discovering {
+        complete_at: Option<Instant>,
+    },
+    Querying {
+        deadline: Instant,
+        retry_at: Instant,
+        retries: u32,
+    },
     Priming,
     Holding,
     Moving(Box<Motion>),
@@ -94,6 +119,8 @@ pub struct Driver {
     pending_move: Option<Vec<i32>>,
     /// Finishing: no new ticks, done once the outstanding one is answered.
     finishing: bool,
+    /// Ticks every module has answered.
+    completed_ticks: u64,
     transmit: VecDeque<Frame>,
     events: VecDeque<Event>,
     stats: Stats,
@@ -115,6 +142,7 @@ impl Driver {
             commanded: vec![0; n],
             pending_move: None,
             finishing: false,
+            completed_ticks: 0,
             transmit: VecDeque::new(),
             events: VecDeque::new(),
             stats: Stats::default(),
@@ -167,7 +195,9 @@ impl Driver {
         if self.is_finished() {
             return;
         }
-        self.send(Message::EmergencyStop);
+        for _ in 0..EMERGENCY_STOP_COPIES {
+            self.send(Message::EmergencyStop);
+        }
         self.phase = Phase::Failed;
         self.queued = None;
         self.events.push_back(Event::Failed(error));
@@ -234,6 +264,19 @@ impl Driver {
             Message::Heartbeat(hb) => {
                 status.last_heartbeat = Some(now);
                 status.heartbeat = Some(hb);
+                // Running, a module is never booting, nor idle once it has
+                // answered a setpoint (two complete ticks: a heartbeat sent
+                // before the first may arrive after it).
+                let running = matches!(
+                    self.phase,
+                    Phase::Priming | Phase::Holding | Phase::Moving(_)
+                );
+                let restarted = hb.state == wire::NodeState::Booting
+                    || (hb.state == wire::NodeState::Idle && self.completed_ticks >= 2);
+                if running && restarted {
+                    let module = self.cfg.label(index);
+                    self.abort(DriverError::Restarted { module });
+                }
             }
             Message::Info(info) => status.info = Some(info),
             Message::State(state) => {
@@ -261,7 +304,11 @@ impl Driver {
         match &self.phase {
             Phase::Failed | Phase::Done => None,
             Phase::Discovering { complete_at } => self.poll_discovery(now, *complete_at),
-            Phase::Querying { deadline } => self.poll_query(now, *deadline),
+            Phase::Querying {
+                deadline,
+                retry_at,
+                retries,
+            } => self.poll_query(now, *deadline, *retry_at, *retries),
             Phase::Priming | Phase::Holding | Phase::Moving(_) => self.poll_ticks(now),
         }
     }

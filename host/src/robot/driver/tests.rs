@@ -52,10 +52,14 @@ fn frame(message: impl Into<Message>) -> Frame {
 }
 
 fn heartbeat(raw: u8, position: i32) -> Frame {
+    heartbeat_in(raw, position, NodeState::Idle)
+}
+
+fn heartbeat_in(raw: u8, position: i32, state: NodeState) -> Frame {
     frame(Heartbeat {
         node: node(raw),
         position,
-        state: NodeState::Idle,
+        state,
         kind: ModuleKind::Revolute,
         faults: Faults::NONE,
         collision: false,
@@ -89,6 +93,8 @@ struct Bench {
     now: Instant,
     /// The modules' readings.
     readings: Vec<i32>,
+    /// What their heartbeats report: idle until they answer a setpoint.
+    states: Vec<NodeState>,
     next_heartbeat: Instant,
     /// The faults each module reports in its replies.
     faults: Vec<Faults>,
@@ -105,6 +111,7 @@ impl Bench {
             t0,
             now: t0,
             readings: readings.to_vec(),
+            states: vec![NodeState::Idle; readings.len()],
             next_heartbeat: t0,
             faults: vec![Faults::NONE; readings.len()],
             sent: Vec::new(),
@@ -133,7 +140,8 @@ impl Bench {
         if self.now >= self.next_heartbeat {
             for (index, &reading) in self.readings.clone().iter().enumerate() {
                 let raw = u8::try_from(index + 1).unwrap();
-                self.driver.handle_frame(self.now, &heartbeat(raw, reading));
+                let frame = heartbeat_in(raw, reading, self.states[index]);
+                self.driver.handle_frame(self.now, &frame);
             }
             self.next_heartbeat = self.now + Duration::from_millis(100);
         }
@@ -182,6 +190,7 @@ impl Bench {
                 let index = usize::from(s.node.get() - 1);
                 if let Some((reading, collision)) = servo(index, &s, self.readings[index]) {
                     self.readings[index] = reading;
+                    self.states[index] = NodeState::Tracking;
                     let faults = self.faults[index];
                     let reply = state(s.node.get(), reading, s.sequence, faults, collision);
                     self.driver.handle_frame(self.now, &reply);
@@ -310,7 +319,7 @@ fn a_silent_module_fails_discovery_by_name_with_the_emergency_stop() {
     bench.now += Duration::from_millis(1);
     assert_eq!(bench.driver.poll(bench.now), None);
     bench.drain();
-    assert_eq!(bench.sent, [Message::EmergencyStop]);
+    assert_eq!(bench.sent, [Message::EmergencyStop; EMERGENCY_STOP_COPIES]);
     assert_eq!(
         bench.failure(),
         Some(&DriverError::Discovery {
@@ -337,7 +346,7 @@ fn an_unconfigured_node_fails_discovery() {
         panic!("{:?}", bench.events);
     };
     assert_eq!((unexpected.as_slice(), missing.len()), ([5].as_slice(), 0));
-    assert_eq!(bench.sent, [Message::EmergencyStop]);
+    assert_eq!(bench.sent, [Message::EmergencyStop; EMERGENCY_STOP_COPIES]);
 }
 
 #[test]
@@ -358,7 +367,7 @@ fn a_wrong_info_frame_is_refused_by_name() {
     };
     assert_eq!(module, "node 2 (b)");
     assert!(message.contains("Prismatic"), "{message}");
-    assert_eq!(bench.emergency_stops(), 1);
+    assert_eq!(bench.emergency_stops(), EMERGENCY_STOP_COPIES);
 }
 
 #[test]
@@ -371,7 +380,7 @@ fn a_module_outside_its_limits_is_never_commanded() {
         "{:?}",
         bench.events
     );
-    assert_eq!(bench.sent, [Message::EmergencyStop]);
+    assert_eq!(bench.sent, [Message::EmergencyStop; EMERGENCY_STOP_COPIES]);
 }
 
 #[test]
@@ -486,7 +495,7 @@ fn a_contact_that_does_not_clear_is_an_error_with_the_emergency_stop() {
         "{:?}",
         bench.events
     );
-    assert_eq!(bench.emergency_stops(), 1);
+    assert_eq!(bench.emergency_stops(), EMERGENCY_STOP_COPIES);
     assert!(bench.driver.is_finished());
 }
 
@@ -508,13 +517,25 @@ fn a_missing_reply_times_out_with_the_emergency_stop() {
     };
     assert_eq!(modules, &["node 2 (b)"]);
     assert_eq!(*timeout, Duration::from_millis(50));
+    // The unanswered tick went out RETRIES more times, same sequence.
+    let last_sequence = |m: &Message| match m {
+        Message::Setpoint(s) if s.node.get() == 2 => Some(s.sequence),
+        _ => None,
+    };
+    let sequence = bench.sent.iter().rev().find_map(last_sequence).unwrap();
+    let copies = bench
+        .sent
+        .iter()
+        .filter(|m| last_sequence(m) == Some(sequence))
+        .count();
+    assert_eq!(copies, 1 + RETRIES as usize);
     assert!(
         bench.now - sent_at <= Duration::from_millis(70),
         "{:?}",
         bench.now - sent_at
     );
     assert_eq!(bench.sent.last(), Some(&Message::EmergencyStop));
-    assert_eq!(bench.emergency_stops(), 1);
+    assert_eq!(bench.emergency_stops(), EMERGENCY_STOP_COPIES);
 }
 
 #[test]
@@ -528,7 +549,7 @@ fn a_lost_heartbeat_stops_the_robot() {
         "{:?}",
         bench.events
     );
-    assert_eq!(bench.emergency_stops(), 1);
+    assert_eq!(bench.emergency_stops(), EMERGENCY_STOP_COPIES);
 }
 
 #[test]
@@ -543,16 +564,16 @@ fn a_reported_fault_stops_the_robot() {
             faults: Faults::ENCODER,
         })
     );
-    assert_eq!(bench.emergency_stops(), 1);
+    assert_eq!(bench.emergency_stops(), EMERGENCY_STOP_COPIES);
 }
 
 #[test]
-fn an_abort_sends_the_emergency_stop_once_and_ends_the_driver() {
+fn an_abort_sends_the_emergency_stop_copies_once_and_ends_the_driver() {
     let mut bench = ready_bench();
     bench.driver.abort(DriverError::Interrupted);
     bench.driver.abort(DriverError::Interrupted);
     bench.drain();
-    assert_eq!(bench.emergency_stops(), 1);
+    assert_eq!(bench.emergency_stops(), EMERGENCY_STOP_COPIES);
     assert_eq!(bench.failure(), Some(&DriverError::Interrupted));
     assert!(bench.driver.is_finished());
     assert_eq!(bench.driver.poll(bench.now), None);
@@ -582,4 +603,47 @@ fn stale_and_foreign_frames_are_counted_not_obeyed() {
     assert_eq!(stats.unknown_node, 1);
     assert_eq!(stats.invalid_total(), 1);
     assert!(!bench.driver.is_finished());
+}
+
+#[test]
+fn a_lost_reply_is_asked_again_and_the_run_goes_on() {
+    let mut bench = ready_bench();
+    let target = JointVector::from_slice(&[0.05, 0.05]).unwrap();
+    bench.driver.move_to(&target).unwrap();
+    // Every fifth setpoint of module b gets no reply (its reply lost).
+    let mut count = 0;
+    bench.run(
+        2_000,
+        |index, s, _| {
+            count += usize::from(index == 1);
+            (index == 0 || count % 5 != 0).then_some((s.position, false))
+        },
+        is_move_done,
+    );
+    assert!(bench.failure().is_none(), "{:?}", bench.events);
+    assert!(bench.events.iter().any(is_move_done));
+    assert!(bench.driver.stats().retransmitted > 0);
+    // Module a answered the repeats too: stale, ignored.
+    assert!(bench.driver.stats().stale_replies > 0);
+    assert_eq!(bench.emergency_stops(), 0);
+}
+
+#[test]
+fn a_module_that_reports_its_power_on_state_mid_run_stops_the_robot() {
+    for state in [NodeState::Booting, NodeState::Idle] {
+        let mut bench = ready_bench();
+        bench.run(20, perfect, |_| false);
+        assert!(bench.failure().is_none(), "{:?}", bench.events);
+        let frame = heartbeat_in(2, bench.readings[1], state);
+        bench.driver.handle_frame(bench.now, &frame);
+        bench.drain();
+        assert_eq!(
+            bench.failure(),
+            Some(&DriverError::Restarted {
+                module: "node 2 (b)".into()
+            }),
+            "{state:?}"
+        );
+        assert_eq!(bench.emergency_stops(), EMERGENCY_STOP_COPIES);
+    }
 }
