@@ -120,7 +120,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
     );
     if summary.false_contact_rate > 0.0 || summary.missed_contact_rate > 0.0 {
         println!(
-            "collision sensor: false contacts {} %, missed contacts {} %: {:.2} % of all tests wrong",
+            "collision sensor: false contacts {:.2} %, missed contacts {:.2} %: {:.2} % of all tests wrong",
             summary.false_contact_rate * 100.0,
             summary.missed_contact_rate * 100.0,
             summary.sensor_error_rate * 100.0
