@@ -30,7 +30,8 @@ failed=0
 for target in "${targets[@]}"; do
     work=target/corpus/$target
     mkdir -p "$work" "artifacts/$target"
-    before=$(find "artifacts/$target" -type f | wc -l)
+    # Slow units are reported, not counted as crashes.
+    before=$(find "artifacts/$target" -type f ! -name 'slow-unit-*' | wc -l)
     log=target/fuzz-$target.log
     set +e
     cargo +nightly fuzz run -O "$target" "$work" "corpus/$target" -- \
@@ -42,7 +43,7 @@ for target in "${targets[@]}"; do
         # A crash ends the run before the final stats: the last status line.
         runs=$(grep -o '^#[0-9]*' "$log" | tr -d '#' | tail -1)
     fi
-    after=$(find "artifacts/$target" -type f | wc -l)
+    after=$(find "artifacts/$target" -type f ! -name 'slow-unit-*' | wc -l)
     crashes=$((after - before))
     if (( status != 0 && crashes == 0 )); then
         crashes="?"

@@ -20,10 +20,12 @@ use std::sync::OnceLock;
 
 type Small = Identifier<AnySpace, 64, 2048, 1024>;
 
+/// arm4 ships embedded; gantry6 (a prismatic module) is read from the
+/// repository's configs/.
 const PROBLEMS: [&str; 3] = [
     "embedded:arm4-order.toml",
-    "embedded:gantry6-order.toml",
-    "embedded:gantry6-axes.toml",
+    concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/gantry6-order.toml"),
+    concat!(env!("CARGO_MANIFEST_DIR"), "/../configs/gantry6-axes.toml"),
 ];
 
 fn problems() -> &'static Vec<Problem> {
