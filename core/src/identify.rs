@@ -22,7 +22,7 @@
 //!   identified model's posterior has reached `exact.confidence` (checked
 //!   after every test).
 
-use crate::evolve::{EvolutionParams, EvolutionStats, ModelBank, Population, evolve};
+use crate::evolve::{BankKey, EvolutionParams, EvolutionStats, ModelBank, Population, evolve};
 use crate::exact::{Exact, ExactParams, ExactTest};
 use crate::kinematics::{JointVector, Model, PosedRobot, Robot};
 use crate::select::{SelectParams, Selection, select_test};
@@ -90,6 +90,10 @@ pub enum Error {
         needed: usize,
         capacity: usize,
     },
+    /// The space has more models than the bank's key type can rank.
+    RanksTooWide {
+        models: u64,
+    },
     /// A parameter is out of range; the name says which.
     Parameter(&'static str),
     /// The truth or the start is not a model of the space / not a valid
@@ -125,6 +129,10 @@ impl core::fmt::Display for Error {
                     "the model bank holds {capacity} models but the run may examine {needed}"
                 )
             }
+            Error::RanksTooWide { models } => write!(
+                f,
+                "the model bank's keys cannot hold the ranks of {models} models"
+            ),
             Error::Parameter(name) => write!(f, "parameter out of range: {name}"),
             Error::TruthNotInSpace => f.write_str("the true model is not in the model space"),
             Error::StartOutsideLimits => {
@@ -213,19 +221,27 @@ impl<const P: usize> Pending<P> {
     }
 }
 
-/// The identifier for a population of at most `P` models and a bank of `B`
-/// (the paper's strategy), or `E` candidates over all arms (the exact one).
+/// The state only one strategy needs: the paper's bank of examined models,
+/// or the exact strategy's scores. One is held at a time, so the identifier
+/// takes the larger of the two, not their sum.
 #[derive(Clone, Debug)]
-pub struct Identifier<S, const P: usize, const B: usize, const E: usize> {
+enum Search<const B: usize, const E: usize, K> {
+    Paper(ModelBank<B, K>),
+    Exact(Exact<E>),
+}
+
+/// The identifier for a population of at most `P` models and a bank of `B`
+/// ranks stored as `K` (the paper's strategy), or `E` candidates over all
+/// arms (the exact one).
+#[derive(Clone, Debug)]
+pub struct Identifier<S, const P: usize, const B: usize, const E: usize, K = u64> {
     robot: Robot,
     world: World,
     space: S,
     params: Params,
     truth: Option<Model>,
     population: Population<P>,
-    bank: ModelBank<B>,
-    /// The exact strategy's scores; `None` runs the paper's strategy.
-    exact: Option<Exact<E>>,
+    search: Search<B, E, K>,
     rng: Xoshiro256PlusPlus,
     scratch: PosedRobot,
     q0: JointVector,
@@ -242,7 +258,9 @@ pub struct Identifier<S, const P: usize, const B: usize, const E: usize> {
     evolution: EvolutionStats,
 }
 
-impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S, P, B, E> {
+impl<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>
+    Identifier<S, P, B, E, K>
+{
     /// A new run from the start configuration `start`. `truth` is the hidden
     /// true model, known only in simulation.
     pub fn new(
@@ -278,6 +296,11 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
                 capacity: B,
             });
         }
+        if !ModelBank::<B, K>::holds_ranks_of(space.size()) {
+            return Err(Error::RanksTooWide {
+                models: space.size(),
+            });
+        }
         params.check()?;
         if truth.is_some_and(|t| space.rank(&t).is_none()) {
             return Err(Error::TruthNotInSpace);
@@ -288,20 +311,44 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
         if !robot.within_limits(&start) {
             return Err(Error::StartOutsideLimits);
         }
-        let exact = match params.strategy {
-            Strategy::Exact => Exact::new(&space, &robot, params.exact),
-            Strategy::Paper => None,
-        };
-        let mut identifier = Identifier {
+        Ok(Self::build(robot, world, space, params, start, seed, truth))
+    }
+
+    /// The identifier, built as its return value: only the bank or the
+    /// exact scores and the population are built before, not the whole.
+    #[allow(clippy::too_many_arguments)]
+    fn build(
+        robot: Robot,
+        world: World,
+        space: S,
+        params: Params,
+        start: JointVector,
+        seed: u64,
+        truth: Option<Model>,
+    ) -> Self {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let mut population = Population::new();
+        let mut search = Search::Paper(ModelBank::new());
+        if params.strategy == Strategy::Exact {
+            search = Search::Exact(Exact::empty(params.exact));
+            if let Search::Exact(exact) = &mut search
+                && !exact.init(&space, &robot)
+            {
+                search = Search::Paper(ModelBank::new());
+            }
+        }
+        if let Search::Paper(bank) = &mut search {
+            seed_population(&space, &params, &mut population, bank, &mut rng);
+        }
+        Identifier {
             robot,
             world,
             space,
             params,
             truth,
-            population: Population::new(),
-            bank: ModelBank::new(),
-            exact,
-            rng: Xoshiro256PlusPlus::seed_from_u64(seed),
+            population,
+            search,
+            rng,
             scratch: PosedRobot::default(),
             q0: start,
             state: State::Ready,
@@ -315,34 +362,6 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
             leader: None,
             last_fittest: None,
             evolution: EvolutionStats::default(),
-        };
-        if identifier.exact.is_none() {
-            identifier.seed_population();
-        }
-        Ok(identifier)
-    }
-
-    /// μ + λ distinct random models (the space holds at least that many).
-    fn seed_population(&mut self) {
-        let attempts = self.params.population * self.params.evolution.max_redraws.max(1) as usize;
-        for _ in 0..attempts.max(self.params.population) {
-            if self.population.len() == self.params.population {
-                break;
-            }
-            let model = self.space.random(&mut self.rng);
-            if let Some(rank) = self.space.rank(&model)
-                && let Ok(true) = self.bank.insert(rank)
-            {
-                self.population.push(model, rank);
-            }
-        }
-        // Nearly exhausted tiny spaces: fill by rank order.
-        let mut rank = 0;
-        while self.population.len() < self.params.population && rank < self.space.size() {
-            if let (Some(model), Ok(true)) = (self.space.unrank(rank), self.bank.insert(rank)) {
-                self.population.push(model, rank);
-            }
-            rank += 1;
         }
     }
 
@@ -353,7 +372,7 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
             State::Finished(reason) => Action::Finished(self.outcome_with(*reason)),
             State::Moving(pending) => Action::MoveTo(pending.target()),
             State::Ready => {
-                if let Some(exact) = &mut self.exact {
+                if let Search::Exact(exact) = &mut self.search {
                     let test = exact.select(
                         &self.space,
                         &self.robot,
@@ -395,11 +414,11 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
         if reading.len() != self.robot.module_count() || !reading.is_finite() {
             return Err(Error::BadReading);
         }
-        match (pending, &mut self.exact) {
+        match (pending, &mut self.search) {
             (Pending::Evolution(selection), _) => {
                 self.population.record(collided, &selection.predicted)
             }
-            (Pending::Exact(test), Some(exact)) => exact.observe(
+            (Pending::Exact(test), Search::Exact(exact)) => exact.observe(
                 &self.space,
                 &self.robot,
                 &self.world,
@@ -407,14 +426,14 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
                 test,
                 collided,
             ),
-            (Pending::Exact(_), None) => {}
+            (Pending::Exact(_), Search::Paper(_)) => {}
         }
         self.q0 = self.robot.clamp(reading);
         self.tests = self.tests.saturating_add(1);
         self.collisions = self.collisions.saturating_add(u32::from(collided));
         self.test_in_iteration += 1;
         self.state = State::Ready;
-        if self.exact.is_some() {
+        if matches!(self.search, Search::Exact(_)) {
             return Ok(self.after_exact_test());
         }
         if self.test_in_iteration < self.params.tests_per_iteration {
@@ -426,7 +445,9 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
     /// The exact strategy after each test: the confident rule, then the end
     /// of an iteration.
     fn after_exact_test(&mut self) -> Option<IterationEnd> {
-        let exact = self.exact.as_ref()?;
+        let Search::Exact(exact) = &self.search else {
+            return None;
+        };
         let best = exact.best(&self.space)?;
         if self.confident.is_none() && exact.confident() {
             self.confident = Some((self.iteration, best));
@@ -495,10 +516,13 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
         }
         let parents =
             self.params.population / self.params.evolution.children_per_parent.saturating_add(1);
+        let Search::Paper(bank) = &mut self.search else {
+            return Some(end);
+        };
         evolve(
             &self.space,
             &mut self.population,
-            &mut self.bank,
+            bank,
             parents,
             &self.params.evolution,
             &mut self.rng,
@@ -544,7 +568,7 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
     fn outcome_with(&self, reason: StopReason) -> Outcome {
         let fittest = self
             .last_fittest
-            .or_else(|| self.exact.as_ref().and_then(|e| e.best(&self.space)))
+            .or_else(|| self.exact().and_then(|e| e.best(&self.space)))
             .or_else(|| {
                 self.population
                     .fittest()
@@ -553,18 +577,18 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
             .unwrap_or_else(|| Model::nominal(&self.robot));
         Outcome {
             reason,
-            strategy: match self.exact {
-                Some(_) => Strategy::Exact,
-                None => Strategy::Paper,
+            strategy: match self.search {
+                Search::Exact(_) => Strategy::Exact,
+                Search::Paper(_) => Strategy::Paper,
             },
             fittest,
             iterations: self.iteration,
             tests: self.tests,
             collisions: self.collisions,
-            models_examined: self
-                .exact
-                .as_ref()
-                .map_or(self.bank.len(), Exact::candidates),
+            models_examined: match &self.search {
+                Search::Paper(bank) => bank.len(),
+                Search::Exact(exact) => exact.candidates(),
+            },
             truth_found_at: self.truth_found_at,
             confident: self.confident,
             confident_tests: self.confident_tests,
@@ -599,7 +623,10 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
 
     /// The exact strategy's scores, when it runs.
     pub fn exact(&self) -> Option<&Exact<E>> {
-        self.exact.as_ref()
+        match &self.search {
+            Search::Exact(exact) => Some(exact),
+            Search::Paper(_) => None,
+        }
     }
 
     pub fn robot(&self) -> &Robot {
@@ -616,6 +643,37 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
 
     pub fn params(&self) -> &Params {
         &self.params
+    }
+}
+
+/// μ + λ distinct random models (the space holds at least that many),
+/// each entered in the bank.
+fn seed_population<S: ModelSpace, const P: usize, const B: usize, K: BankKey>(
+    space: &S,
+    params: &Params,
+    population: &mut Population<P>,
+    bank: &mut ModelBank<B, K>,
+    rng: &mut Xoshiro256PlusPlus,
+) {
+    let attempts = params.population * params.evolution.max_redraws.max(1) as usize;
+    for _ in 0..attempts.max(params.population) {
+        if population.len() == params.population {
+            break;
+        }
+        let model = space.random(rng);
+        if let Some(rank) = space.rank(&model)
+            && let Ok(true) = bank.insert(rank)
+        {
+            population.push(model, rank);
+        }
+    }
+    // Nearly exhausted tiny spaces: fill by rank order.
+    let mut rank = 0;
+    while population.len() < params.population && rank < space.size() {
+        if let (Some(model), Ok(true)) = (space.unrank(rank), bank.insert(rank)) {
+            population.push(model, rank);
+        }
+        rank += 1;
     }
 }
 

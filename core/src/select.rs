@@ -12,9 +12,10 @@
 //! that share arms.
 //!
 //! Stack: [`select_test`] keeps its [`Predictor`] (21 KB for μ+λ = 90, see
-//! [`POOL_CAPSULES`]) and two sets of check points (13.6 KB each, for
-//! [`MAX_SAMPLES`] × [`MAX_PATH_CHECKS`] points) on the stack: 49 KB for the
-//! Baxter problem, besides the identifier itself.
+//! [`POOL_CAPSULES`]), the best proposal so far and the one being judged
+//! (0.6 KB each) and the joint motions of one checked point (0.2 KB) on the
+//! stack, besides the identifier itself: the points of a path are posed as
+//! they are checked, not held.
 
 use crate::evolve::Population;
 use crate::kinematics::{JointMotions, JointVector, PosedRobot, Robot};
@@ -119,30 +120,39 @@ impl Proposal {
     }
 }
 
-/// The joint motions of every checked point of every sample of a proposal,
-/// computed once and shared by all models. The samples differ in every
-/// joint (each draws its own sensor error), so nothing else carries over
-/// from one sample to the next.
-struct CheckPoints {
-    motions: heapless::Vec<JointMotions, { MAX_SAMPLES * MAX_PATH_CHECKS }>,
+/// The checked points of every sample path of a proposal, posed once per
+/// prediction and shared by all models. The samples differ in every joint
+/// (each draws its own sensor error), so nothing carries over from one
+/// sample to the next; one point's joint motions are held at a time.
+struct CheckPoints<'p> {
+    robot: &'p Robot,
+    q0: &'p JointVector,
+    proposal: &'p Proposal,
     per_sample: usize,
 }
 
-impl CheckPoints {
-    fn new(robot: &Robot, q0: &JointVector, proposal: &Proposal, path_checks: usize) -> Self {
-        let per_sample = path_checks.clamp(1, MAX_PATH_CHECKS);
-        let mut motions = heapless::Vec::new();
-        for sample in &proposal.samples {
-            // End point first: it is the likeliest to touch.
-            for k in (1..=per_sample).rev() {
-                let point = q0.lerp(sample, k as f32 / per_sample as f32);
-                let _ = motions.push(JointMotions::new(robot, &point));
-            }
-        }
+impl<'p> CheckPoints<'p> {
+    fn new(
+        robot: &'p Robot,
+        q0: &'p JointVector,
+        proposal: &'p Proposal,
+        path_checks: usize,
+    ) -> Self {
         CheckPoints {
-            motions,
-            per_sample,
+            robot,
+            q0,
+            proposal,
+            per_sample: path_checks.clamp(1, MAX_PATH_CHECKS),
         }
+    }
+
+    /// The checked points of one sample's path, end point first: it is the
+    /// likeliest to touch.
+    fn path<'s>(&'s self, sample: &'s JointVector) -> impl Iterator<Item = JointMotions> + 's {
+        (1..=self.per_sample).rev().map(move |k| {
+            let point = self.q0.lerp(sample, k as f32 / self.per_sample as f32);
+            JointMotions::new(self.robot, &point)
+        })
     }
 
     /// `c_m` of each of the predictor's members, into `out`: the fraction
@@ -156,12 +166,12 @@ impl CheckPoints {
     ) {
         let members = predictor.members().len();
         let mut hits = [0u8; P];
-        for path in self.motions.chunks(self.per_sample) {
+        for sample in &self.proposal.samples {
             let mut undecided = [false; P];
             let undecided = undecided.get_mut(..members).unwrap_or_default();
             undecided.fill(true);
-            for motions in path {
-                predictor.find_contacts(motions, undecided, scratch);
+            for motions in self.path(sample) {
+                predictor.find_contacts(&motions, undecided, scratch);
                 if !undecided.contains(&true) {
                     break;
                 }
@@ -170,7 +180,7 @@ impl CheckPoints {
                 *hit += u8::from(!free);
             }
         }
-        let samples = self.motions.len() / self.per_sample;
+        let samples = self.proposal.samples.len();
         for (value, &hit) in out.iter_mut().zip(hits.iter()) {
             *value = f32::from(hit) / samples.max(1) as f32;
         }
@@ -188,7 +198,9 @@ fn variance(values: impl Iterator<Item = f32> + Clone) -> f32 {
     values.map(|v| (v - mean) * (v - mean)).sum::<f32>() / n as f32
 }
 
-/// Algorithm 1 over `population` from the configuration `q0`.
+/// Algorithm 1 over `population` from the configuration `q0`. Never
+/// inlined: its stack is not added to its callers' (see the module doc).
+#[inline(never)]
 pub fn select_test<const P: usize>(
     robot: &Robot,
     world: &World,
@@ -204,7 +216,7 @@ pub fn select_test<const P: usize>(
     let judges = judges.get(..judge_count).unwrap_or_default();
 
     let mut predicted: heapless::Vec<f32, P> = models.iter().map(|_| f32::NAN).collect();
-    let mut best: Option<(Proposal, CheckPoints, f32)> = None;
+    let mut best: Option<(Proposal, f32)> = None;
     let mut judged = [0.0f32; P];
     let mut predictor: Predictor<'_, P, POOL_CAPSULES> = Predictor::new(robot, world, models);
     predictor.plan(judges);
@@ -213,16 +225,16 @@ pub fn select_test<const P: usize>(
         let points = CheckPoints::new(robot, q0, &proposal, params.path_checks);
         points.predict(&mut predictor, scratch, &mut judged);
         let spread = variance(judged.iter().take(judge_count).copied());
-        if best.as_ref().is_none_or(|(_, _, v)| spread > *v) {
+        if best.as_ref().is_none_or(|(_, v)| spread > *v) {
             for (&slot, &value) in judges.iter().zip(judged.iter()) {
                 if let Some(p) = predicted.get_mut(usize::from(slot)) {
                     *p = value;
                 }
             }
-            best = Some((proposal, points, spread));
+            best = Some((proposal, spread));
         }
     }
-    let Some((proposal, points, spread)) = best else {
+    let Some((proposal, spread)) = best else {
         return Selection {
             target: *q0,
             predicted,
@@ -235,6 +247,7 @@ pub fn select_test<const P: usize>(
         .collect();
     predictor.plan(&others);
     let mut values = [0.0f32; P];
+    let points = CheckPoints::new(robot, q0, &proposal, params.path_checks);
     points.predict(&mut predictor, scratch, &mut values);
     for (&slot, &value) in others.iter().zip(values.iter()) {
         if let Some(p) = predicted.get_mut(usize::from(slot)) {
@@ -675,43 +688,45 @@ mod tests {
         rng: &mut dyn Rng,
         scratch: &mut PosedRobot,
     ) -> Selection<N> {
-        let predict = |points: &CheckPoints, model: &Model, scratch: &mut PosedRobot| {
-            let samples = points.motions.len() / points.per_sample;
-            let hits = points
-                .motions
-                .chunks(points.per_sample)
-                .filter(|path| {
-                    path.iter()
-                        .any(|m| crate::collision::model_collides(robot, world, model, m, scratch))
+        let checks = params.path_checks.clamp(1, MAX_PATH_CHECKS);
+        let predict = |proposal: &Proposal, model: &Model, scratch: &mut PosedRobot| {
+            let hits = proposal
+                .samples
+                .iter()
+                .filter(|sample| {
+                    (1..=checks).rev().any(|k| {
+                        let point = q0.lerp(sample, k as f32 / checks as f32);
+                        let motions = JointMotions::new(robot, &point);
+                        crate::collision::model_collides(robot, world, model, &motions, scratch)
+                    })
                 })
                 .count();
-            hits as f32 / samples.max(1) as f32
+            hits as f32 / proposal.samples.len().max(1) as f32
         };
         let models = population.models();
         let mut judges = [0u16; N];
         let judge_count = population.fittest_k(params.judges.max(1), &mut judges);
         let judges = &judges[..judge_count];
         let mut predicted: heapless::Vec<f32, N> = models.iter().map(|_| f32::NAN).collect();
-        let mut best: Option<(Proposal, CheckPoints, f32)> = None;
+        let mut best: Option<(Proposal, f32)> = None;
         let mut judged = [0.0f32; N];
         for _ in 0..params.proposals.max(1) {
             let proposal = Proposal::draw(robot, q0, params, rng);
-            let points = CheckPoints::new(robot, q0, &proposal, params.path_checks);
             for (&slot, out) in judges.iter().zip(judged.iter_mut()) {
-                *out = predict(&points, &models[usize::from(slot)], scratch);
+                *out = predict(&proposal, &models[usize::from(slot)], scratch);
             }
             let spread = variance(judged.iter().take(judge_count).copied());
-            if best.as_ref().is_none_or(|(_, _, v)| spread > *v) {
+            if best.as_ref().is_none_or(|(_, v)| spread > *v) {
                 for (&slot, &value) in judges.iter().zip(judged.iter()) {
                     predicted[usize::from(slot)] = value;
                 }
-                best = Some((proposal, points, spread));
+                best = Some((proposal, spread));
             }
         }
-        let (proposal, points, spread) = best.unwrap();
+        let (proposal, spread) = best.unwrap();
         for (slot, (model, out)) in models.iter().zip(predicted.iter_mut()).enumerate() {
             if !judges.contains(&(slot as u16)) {
-                *out = predict(&points, model, scratch);
+                *out = predict(&proposal, model, scratch);
             }
         }
         Selection {
@@ -805,14 +820,14 @@ mod tests {
     #[test]
     fn the_selection_of_the_baxter_problem_takes_a_few_tens_of_kb_of_stack() {
         let predictor = size_of::<Predictor<'static, 90, POOL_CAPSULES>>();
-        let points = size_of::<CheckPoints>();
+        let point = size_of::<JointMotions>();
         let proposals = size_of::<Proposal>();
-        let total = predictor + 2 * (points + proposals);
+        let total = predictor + 2 * proposals + point;
         std::println!(
-            "select_test for P = 90: predictor {predictor} bytes (pool {}), check points {points} \
-             and proposal {proposals} bytes twice: {total} bytes",
+            "select_test for P = 90: predictor {predictor} bytes (pool {}), proposal \
+             {proposals} bytes twice, one point's motions {point} bytes: {total} bytes",
             size_of::<heapless::Vec<crate::kinematics::PosedCapsule, POOL_CAPSULES>>(),
         );
-        assert!(predictor < 22 * 1024 && total < 50 * 1024, "{total} bytes");
+        assert!(predictor < 22 * 1024 && total < 24 * 1024, "{total} bytes");
     }
 }

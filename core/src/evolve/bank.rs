@@ -1,4 +1,5 @@
-/// [`ModelBank::insert`] on a full bank.
+/// [`ModelBank::insert`] on a full bank, or with a rank too wide for its
+/// key type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BankFull;
 
@@ -8,33 +9,65 @@ impl core::fmt::Display for BankFull {
     }
 }
 
-/// The ranks of every model that has entered the population: a sorted,
-/// fixed-capacity set. A model is examined at most once; when the bank is
-/// full, [`ModelBank::insert`] refuses and the caller decides.
-#[derive(Clone, Debug, Default)]
-pub struct ModelBank<const B: usize> {
-    ranks: heapless::Vec<u64, B>,
+/// How the bank stores one rank: `u64` holds any rank, `u32` halves the
+/// bank for spaces of at most 2^32 models (Baxter's order has 25.4 million).
+pub trait BankKey: Copy + Ord + core::fmt::Debug {
+    /// The key of `rank`, `None` when it does not fit.
+    fn from_rank(rank: u64) -> Option<Self>;
 }
 
-impl<const B: usize> ModelBank<B> {
+impl BankKey for u64 {
+    fn from_rank(rank: u64) -> Option<Self> {
+        Some(rank)
+    }
+}
+
+impl BankKey for u32 {
+    fn from_rank(rank: u64) -> Option<Self> {
+        u32::try_from(rank).ok()
+    }
+}
+
+/// The ranks of every model that has entered the population: a sorted,
+/// fixed-capacity set of `B` keys of type `K`. A model is examined at most
+/// once; when the bank is full, [`ModelBank::insert`] refuses and the caller
+/// decides.
+#[derive(Clone, Debug)]
+pub struct ModelBank<const B: usize, K = u64> {
+    ranks: heapless::Vec<K, B>,
+}
+
+impl<const B: usize, K: BankKey> Default for ModelBank<B, K> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl<const B: usize, K: BankKey> ModelBank<B, K> {
     pub fn new() -> Self {
         ModelBank {
             ranks: heapless::Vec::new(),
         }
     }
 
+    /// Whether every rank of a space of `models` models fits the key type.
+    pub fn holds_ranks_of(models: u64) -> bool {
+        K::from_rank(models.saturating_sub(1)).is_some()
+    }
+
     pub fn contains(&self, rank: u64) -> bool {
-        self.ranks.binary_search(&rank).is_ok()
+        K::from_rank(rank).is_some_and(|key| self.ranks.binary_search(&key).is_ok())
     }
 
     /// `Ok(true)` if added, `Ok(false)` if already there, `Err(BankFull)` if
-    /// full and not there.
+    /// full and not there, or if `rank` does not fit the key type.
     pub fn insert(&mut self, rank: u64) -> Result<bool, BankFull> {
-        match self.ranks.binary_search(&rank) {
+        let key = K::from_rank(rank).ok_or(BankFull)?;
+        match self.ranks.binary_search(&key) {
             Ok(_) => Ok(false),
             Err(at) => self
                 .ranks
-                .insert(at, rank)
+                .insert(at, key)
                 .map(|()| true)
                 .map_err(|_| BankFull),
         }

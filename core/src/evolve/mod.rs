@@ -6,7 +6,7 @@ mod bank;
 mod population;
 mod strategy;
 
-pub use bank::{BankFull, ModelBank};
+pub use bank::{BankFull, BankKey, ModelBank};
 pub use population::Population;
 pub use strategy::{EvolutionParams, EvolutionStats, evolve};
 

@@ -1,4 +1,4 @@
-use super::{ModelBank, Population};
+use super::{BankKey, ModelBank, Population};
 use crate::random::{below, chance};
 use crate::space::ModelSpace;
 use rand_core::Rng;
@@ -38,10 +38,10 @@ pub struct EvolutionStats {
 /// Slot order of the result (the tie-break of the next iteration): the
 /// previous fittest, the other parents in the order they were chosen, then
 /// the children grouped by parent in the same order.
-pub fn evolve<S: ModelSpace + ?Sized, const P: usize, const B: usize>(
+pub fn evolve<S: ModelSpace + ?Sized, const P: usize, const B: usize, K: BankKey>(
     space: &S,
     population: &mut Population<P>,
-    bank: &mut ModelBank<B>,
+    bank: &mut ModelBank<B, K>,
     parents: usize,
     params: &EvolutionParams,
     rng: &mut dyn Rng,

@@ -219,19 +219,47 @@ impl<const E: usize> Exact<E> {
     /// Scores for `space`, or `None` when it is not a product over the
     /// robot's arms or has more than `E` candidates over all arms.
     pub fn new<S: ModelSpace>(space: &S, robot: &Robot, params: ExactParams) -> Option<Self> {
+        let mut exact = Self::empty(params);
+        exact.init(space, robot).then_some(exact)
+    }
+
+    /// No candidates yet: [`Exact::init`] sets them up where the value
+    /// lives (the scores are `E` bytes, too many to build and then move on
+    /// a small stack).
+    pub(crate) fn empty(params: ExactParams) -> Self {
+        Exact {
+            scores: heapless::Vec::new(),
+            factors: heapless::Vec::new(),
+            params,
+            weights: [0.0; 32],
+            margin: 1,
+            contact_margin: [0.0; MAX_ARMS],
+            uninformative: 0,
+            still: None,
+        }
+    }
+
+    /// Zero scores for every candidate of `space`; `false` (and nothing
+    /// usable) when it is not a product over the robot's arms or has more
+    /// than `E` candidates over all arms.
+    pub(crate) fn init<S: ModelSpace>(&mut self, space: &S, robot: &Robot) -> bool {
+        let params = self.params;
         let sizes = space.arm_sizes();
         if sizes.len() != robot.arms().len() || params.check().is_err() {
-            return None;
+            return false;
         }
-        let total = sizes
+        let Some(total) = sizes
             .iter()
-            .try_fold(0u64, |sum, &size| sum.checked_add(size))?;
+            .try_fold(0u64, |sum, &size| sum.checked_add(size))
+        else {
+            return false;
+        };
         if total > E as u64
             || sizes.iter().try_fold(1u64, |p, &s| p.checked_mul(s)) != Some(space.size())
         {
-            return None;
+            return false;
         }
-        let mut factors = heapless::Vec::new();
+        self.factors.clear();
         let mut offset = 0;
         for (a, &size) in sizes.iter().enumerate() {
             let weight = sizes.iter().skip(a + 1).product::<u64>();
@@ -243,16 +271,20 @@ impl<const E: usize> Exact<E> {
                 best_index: 0,
                 dropped: 0,
             };
-            factors.push(factor).ok()?;
+            if self.factors.push(factor).is_err() {
+                return false;
+            }
             offset += size as usize;
         }
-        let mut scores = heapless::Vec::new();
-        scores.resize(offset, 0).ok()?;
+        self.scores.clear();
+        if self.scores.resize(offset, 0).is_err() {
+            return false;
+        }
         let rho = params.flip_probability / (1.0 - params.flip_probability);
-        let mut weights = [0.0f32; 32];
         let mut margin = 0u8;
         let mut w = 1.0f32;
-        for (d, slot) in weights.iter_mut().enumerate() {
+        self.weights = [0.0; 32];
+        for (d, slot) in self.weights.iter_mut().enumerate() {
             *slot = w;
             margin = d as u8;
             if w <= DROPPED_WEIGHT {
@@ -260,8 +292,13 @@ impl<const E: usize> Exact<E> {
             }
             w *= rho;
         }
-        let mut contact_margin = [0.0f32; MAX_ARMS];
-        for (a, (arm, slot)) in robot.arms().iter().zip(&mut contact_margin).enumerate() {
+        self.margin = margin.max(1);
+        for (a, (arm, slot)) in robot
+            .arms()
+            .iter()
+            .zip(&mut self.contact_margin)
+            .enumerate()
+        {
             let modules = robot.modules().get(arm.positions()).unwrap_or_default();
             let encoders = libm::sqrtf(
                 modules
@@ -271,16 +308,9 @@ impl<const E: usize> Exact<E> {
             );
             *slot = 0.5 * robot.arm_reach(a) * encoders.max(params.check_spacing * 0.5);
         }
-        Some(Exact {
-            scores,
-            factors,
-            params,
-            weights,
-            margin: margin.max(1),
-            contact_margin,
-            uninformative: 0,
-            still: None,
-        })
+        self.uninformative = 0;
+        self.still = None;
+        true
     }
 
     /// Candidates more than this many mismatches behind their arm's best
@@ -460,9 +490,12 @@ impl<const E: usize> Exact<E> {
         }
     }
 
-    /// The likely candidates of every arm but `moving`, held at `q`: those
-    /// of the likeliest whose weight is at least [`STILL_WEIGHT`] of their
-    /// arm's best.
+    /// The likely candidates of every arm but `moving`, held at `q`, into
+    /// `still` (`None` when there are none): those of the likeliest whose
+    /// weight is at least [`STILL_WEIGHT`] of their arm's best. Built in
+    /// the caller's place, out of line: a [`Still`] is 7 KB.
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
     fn still_reach<S: ModelSpace>(
         &self,
         space: &S,
@@ -471,11 +504,11 @@ impl<const E: usize> Exact<E> {
         moving: usize,
         q: &JointVector,
         rng: &mut dyn Rng,
-    ) -> Option<Still> {
+        still: &mut Option<Still>,
+    ) {
         let motions = JointMotions::new(robot, q);
         let mut stack = ArmStack::new();
         let mut sample = heapless::Vec::new();
-        let mut still: Option<Still> = None;
         for (a, (arm, factor)) in robot.arms().iter().zip(&self.factors).enumerate() {
             if a == moving {
                 continue;
@@ -504,11 +537,13 @@ impl<const E: usize> Exact<E> {
                 previous = slots;
             }
         }
-        still
     }
 
     /// Chooses the next test from `q0`; `step` is the joint-space length
-    /// of a motion.
+    /// of a motion. Never inlined, like [`crate::select::select_test`], so
+    /// that the identifier's stack is the larger of the two selections',
+    /// not their sum.
+    #[inline(never)]
     pub fn select<S: ModelSpace>(
         &mut self,
         space: &S,
@@ -532,7 +567,9 @@ impl<const E: usize> Exact<E> {
             arm: open.first().copied().unwrap_or(0) as u8,
             gain: -1.0,
         };
-        let mut best_still = None;
+        // The still arms as the best test's turn judged them, moved in at
+        // the end of that turn (observe reads them; select does not).
+        self.still = None;
         let mut sample = heapless::Vec::new();
         let mut slices: heapless::Vec<Slice, MAX_SAMPLE> = heapless::Vec::new();
         let mut verdicts = [Verdict::Free; MAX_SAMPLE];
@@ -545,7 +582,8 @@ impl<const E: usize> Exact<E> {
             for &(index, _) in &sample {
                 let _ = slices.push(Self::slice(space, robot, factor, arm, index));
             }
-            let still = self.still_reach(space, robot, &screened, arm, q0, rng);
+            let mut still = None;
+            self.still_reach(space, robot, &screened, arm, q0, rng, &mut still);
             let bounds = self.bounds(robot, arm);
             // This arm's share of the proposals, more of them when few
             // candidates are left to judge them on: `proposals · sample`
@@ -555,6 +593,7 @@ impl<const E: usize> Exact<E> {
                 (budget / slices.len().max(1)).clamp(self.params.proposals, MAX_PROPOSALS);
             let share = proposals / open.len() + usize::from(turn < proposals % open.len());
             let focused = slices.len() <= FOCUS_CANDIDATES;
+            let mut improved = false;
             for proposal in 0..share.max(1) {
                 let verdicts = verdicts.get_mut(..slices.len()).unwrap_or_default();
                 let target = if focused && proposal % 2 == 1 {
@@ -599,12 +638,14 @@ impl<const E: usize> Exact<E> {
                         arm: arm as u8,
                         gain,
                     };
-                    best_still.clone_from(&still);
+                    improved = true;
                 }
+            }
+            if improved {
+                self.still = still;
             }
         }
         best.gain = best.gain.max(0.0);
-        self.still = best_still;
         best
     }
 
@@ -871,6 +912,7 @@ struct Path<'a, 'w> {
 impl Path<'_, '_> {
     /// Sweeps the slices not marked `Skip` with `robot`'s capsules: a slice
     /// that touches at a point is not posed at the later ones.
+    #[inline(never)]
     fn sweep(&self, robot: &Robot, still: Option<&Still>, found: &mut [Contact]) {
         let Some(mount) = robot.arms().get(self.arm).map(|a| a.mount) else {
             return;

@@ -65,7 +65,8 @@ impl AxesSpace {
         self.mutation_rate
     }
 
-    fn is_known(&self, position: usize) -> bool {
+    /// Whether chain position `position`'s axis is given (not searched).
+    pub fn is_known(&self, position: usize) -> bool {
         self.known & (1 << position) != 0
     }
 }
