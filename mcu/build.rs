@@ -5,13 +5,13 @@
 //! one module per problem with the robot, the world, the start, the space,
 //! the parameters and the capacities the identifier needs for them.
 //!
-//! The configs are read by the host's own loader (`bodyschema::config`),
+//! The configs are read by the host's own loader (`bodyschema_host::config`),
 //! so the firmware runs exactly what `bodyschema simulate` runs; the values
 //! are written with `{:?}`, which prints the shortest decimal that reads
 //! back as the same `f32`.
 
-use bodyschema::config::Problem;
-use bodyschema::space::AnySpace;
+use bodyschema_host::config::Problem;
+use bodyschema_host::space::AnySpace;
 use bodyschema_core::geometry::{Point, Pose, Vector};
 use bodyschema_core::identify::{Params, StopRule};
 use bodyschema_core::kinematics::{Axis, JointKind, JointReading};

@@ -2,7 +2,8 @@
 //! (the core's plant), many trials in parallel, deterministic per seed.
 
 use crate::config::Problem;
-use crate::space::AnySpace;
+use crate::identifier::HostIdentifier;
+use crate::seeds::TrialSeeds;
 use bodyschema_core::identify::{Action, Identifier, Outcome, Params, StopReason};
 use bodyschema_core::kinematics::Model;
 use bodyschema_core::plant::{Plant, draw_truth};
@@ -12,25 +13,16 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
 use std::fmt;
 
-/// Largest μ + λ the host accepts.
-pub const POPULATION_CAPACITY: usize = 256;
-/// Most models one run may examine.
-pub const BANK_CAPACITY: usize = 16384;
-/// Most candidates the exact strategy scores, over all arms: the orders of
-/// two arms of 8 modules (2 × 8!), or up to 3^10 axes choices in all.
-/// Larger spaces fall back to the paper's strategy.
-pub const EXACT_CAPACITY: usize = 2 * 40_320;
-
-/// The identifier every host driver runs.
-pub type HostIdentifier = Identifier<AnySpace, POPULATION_CAPACITY, BANK_CAPACITY, EXACT_CAPACITY>;
-
 /// Draws of a true model allowed before giving up on a start in collision.
 const TRUTH_ATTEMPTS: u32 = 100_000;
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum TrialError {
-    /// No true model is free at the start configuration.
-    NoFreeTruth,
+    /// No true model is free at the start configuration; what the first
+    /// one drawn touches there.
+    NoFreeTruth {
+        example: String,
+    },
     Identifier(bodyschema_core::identify::Error),
     Plant(bodyschema_core::plant::PlantError),
 }
@@ -38,10 +30,11 @@ pub enum TrialError {
 impl fmt::Display for TrialError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            TrialError::NoFreeTruth => {
+            TrialError::NoFreeTruth { example } => {
                 write!(
                     f,
-                    "no true model drawn in {TRUTH_ATTEMPTS} attempts is free at the start configuration"
+                    "no true model drawn in {TRUTH_ATTEMPTS} attempts is free at the start \
+                     configuration (for example, {example}): change `start` or the obstacles"
                 )
             }
             TrialError::Identifier(e) => write!(f, "identifier: {e}"),
@@ -51,8 +44,6 @@ impl fmt::Display for TrialError {
 }
 
 impl std::error::Error for TrialError {}
-
-pub use bodyschema_core::random::TrialSeeds;
 
 /// The hidden true model of a trial.
 pub fn trial_truth(problem: &Problem, seed: u64) -> Result<Model, TrialError> {
@@ -66,7 +57,15 @@ pub fn trial_truth(problem: &Problem, seed: u64) -> Result<Model, TrialError> {
         &mut rng,
         TRUTH_ATTEMPTS,
     )
-    .ok_or(TrialError::NoFreeTruth)
+    .ok_or_else(|| {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+        let model = problem.space.random(&mut rng);
+        let example = crate::check::contact_at(setup, &model, &setup.start).map_or_else(
+            || "nothing found".to_string(),
+            |contact| crate::check::describe_contact(setup, &model, &contact),
+        );
+        TrialError::NoFreeTruth { example }
+    })
 }
 
 /// One finished trial.

@@ -36,7 +36,8 @@ mod problems {
         pub use bodyschema_core::kinematics::{
             Arm, Axis, Joint, JointKind, JointReading, JointVector, Link, Module, Robot,
         };
-        pub use bodyschema_core::select::{SelectParams, SensorPdf};
+        pub use bodyschema_core::select::SelectParams;
+        pub use bodyschema_core::sensor::SensorPdf;
         pub use bodyschema_core::space::{AxesSpace, OrderSpace};
         pub use bodyschema_core::world::{Shape, World};
 
@@ -70,7 +71,7 @@ use bodyschema_core::identify::{
 use bodyschema_core::kinematics::{JointVector, Model, Robot};
 use bodyschema_core::plant::{Plant, draw_truth};
 use bodyschema_core::random::TrialSeeds;
-use bodyschema_core::select::SensorPdf;
+use bodyschema_core::sensor::SensorPdf;
 use bodyschema_core::space::ModelSpace;
 use bodyschema_core::world::World;
 use cortex_m_rt::entry;
@@ -266,8 +267,9 @@ fn identify<
         sensor: problem.sensor,
         seed: seeds.plant,
     };
+    let parts = problem.parts()?;
     let built =
-        arena::place(|| build::<S, P, B, E, K>(problem, params, start, seeds.identifier, truth))
+        arena::place(|| build::<S, P, B, E, K>(parts, params, start, seeds.identifier, truth))
             .ok_or("the identifier does not fit its static slot")?;
     let identifier = built
         .as_mut()
@@ -310,29 +312,58 @@ fn draw<S: ModelSpace>(
     start: &JointVector,
     seed: u64,
 ) -> Result<Model, &'static str> {
-    let robot = (problem.robot)().ok_or("the generated robot is invalid")?;
-    let world = (problem.world)().ok_or("the generated world is invalid")?;
-    let space = (problem.space)(&robot).ok_or("the generated space is invalid")?;
+    let parts = problem.parts()?;
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-    draw_truth(&space, &robot, &world, start, &mut rng, TRUTH_ATTEMPTS)
-        .ok_or("no true model is free at the start")
+    draw_truth(
+        &parts.space,
+        &parts.robot,
+        &parts.world,
+        start,
+        &mut rng,
+        TRUTH_ATTEMPTS,
+    )
+    .ok_or("no true model is free at the start")
 }
 
-/// Out of line: its temporaries are gone before the first selection. The
-/// problem's parts were built once already by [`draw`], so they are valid.
+/// Out of line: its temporaries are gone before the first selection.
 #[inline(never)]
 fn build<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>(
-    problem: &Problem<S>,
+    parts: Parts<S>,
     params: Params,
     start: JointVector,
     seed: u64,
     truth: Model,
 ) -> Result<Identifier<S, P, B, E, K>, IdentifierError> {
-    let generated = IdentifierError::Parameter("the generated robot, world or space");
-    let robot = (problem.robot)().ok_or(generated)?;
-    let world = (problem.world)().ok_or(generated)?;
-    let space = (problem.space)(&robot).ok_or(generated)?;
-    Identifier::new(robot, world, space, params, start, seed, Some(truth))
+    Identifier::new(
+        parts.robot,
+        parts.world,
+        parts.space,
+        params,
+        start,
+        seed,
+        Some(truth),
+    )
+}
+
+/// The robot, world and space of a generated problem.
+struct Parts<S> {
+    robot: Robot,
+    world: World,
+    space: S,
+}
+
+impl<S> Problem<S> {
+    #[inline(never)]
+    fn parts(&self) -> Result<Parts<S>, &'static str> {
+        let robot = (self.robot)().ok_or("the generated robot is invalid")?;
+        let world = (self.world)().ok_or("the generated world is invalid")?;
+        let space = (self.space)(&robot).ok_or("the generated space is invalid")?;
+        Ok(Parts {
+            robot,
+            world,
+            space,
+        })
+    }
 }
 
 /// What the simulated true robot is made of, besides the robot and world.

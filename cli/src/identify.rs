@@ -1,12 +1,16 @@
 //! `bodyschema identify`: identify the robot on a CAN bus.
 
 use super::{CliError, progress_bar};
-use crate::bus::SocketCan;
-use crate::bus::timing::SpeedFactor;
-use crate::config::{Problem, SpaceName, StrategyName};
-use crate::log::CandumpWriter;
-use crate::robot::identify::describe_model;
-use crate::robot::{BusOverrides, FrameLog, IdentifyOptions, IdentifyReport, Progress, identify};
+use bodyschema_host::bus::SocketCan;
+use bodyschema_host::bus::timing::SpeedFactor;
+use bodyschema_host::check::structural_warnings;
+use bodyschema_host::config::{Problem, SpaceName, StrategyName};
+use bodyschema_host::log::CandumpWriter;
+use bodyschema_host::output::check_file;
+use bodyschema_host::robot::identify::describe_model;
+use bodyschema_host::robot::{
+    BusOverrides, FrameLog, IdentifyOptions, IdentifyReport, Progress, identify,
+};
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -54,6 +58,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
     let mut problem = Problem::load(&args.config)?;
     if let Some(strategy) = args.strategy {
         problem.algorithm.strategy = strategy;
+    }
+    if let Some(path) = &args.json {
+        check_file("--json", path)?;
+    }
+    for warning in structural_warnings(&problem) {
+        eprintln!("warning: {warning}");
     }
     let bus = SocketCan::open(&args.iface)?;
     let interrupt = Arc::new(AtomicBool::new(false));
