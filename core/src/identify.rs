@@ -183,6 +183,8 @@ pub struct IterationEnd {
 
 #[derive(Clone, Debug)]
 enum State<const P: usize> {
+    /// Built by [`Identifier::unseeded`]: the first `next_action` seeds.
+    Unseeded,
     Ready,
     Moving(Pending<P>),
     Finished(StopReason),
@@ -208,7 +210,10 @@ impl<const P: usize> Pending<P> {
 /// or the exact strategy's scores. One is held at a time, so the identifier
 /// takes the larger of the two, not their sum.
 #[derive(Clone, Debug)]
+#[allow(clippy::large_enum_variant)] // no heap to box the larger one in
 enum Search<const B: usize, const E: usize, K> {
+    /// Built by [`Identifier::unseeded`]: neither yet.
+    Unseeded,
     Paper(ModelBank<B, K>),
     Exact(Exact<E>),
 }
@@ -255,6 +260,30 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>
         seed: u64,
         truth: Option<Model>,
     ) -> Result<Self, Error> {
+        let mut built = Self::unseeded(robot, world, space, params, start, seed, truth);
+        if let Ok(identifier) = &mut built {
+            identifier.seed();
+        }
+        built
+    }
+
+    /// [`Identifier::new`] without the first population drawn or the exact
+    /// scores set up: that happens in place, at the first
+    /// [`Identifier::next_action`], with the same result. For a caller that
+    /// builds the identifier where it keeps it (a static on a
+    /// microcontroller): nothing large is built on the stack before. Out
+    /// of line, like the selections: its frame is not added to its
+    /// caller's.
+    #[inline(never)]
+    pub fn unseeded(
+        robot: Robot,
+        world: World,
+        space: S,
+        params: Params,
+        start: JointVector,
+        seed: u64,
+        truth: Option<Model>,
+    ) -> Result<Self, Error> {
         params.check_capacity(P, B, space.size())?;
         if !ModelBank::<B, K>::holds_ranks_of(space.size()) {
             return Err(Error::RanksTooWide {
@@ -271,47 +300,18 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>
         if !robot.within_limits(&start) {
             return Err(Error::StartOutsideLimits);
         }
-        Ok(Self::build(robot, world, space, params, start, seed, truth))
-    }
-
-    /// The identifier, built as its return value: only the bank or the
-    /// exact scores and the population are built before, not the whole.
-    #[allow(clippy::too_many_arguments)]
-    fn build(
-        robot: Robot,
-        world: World,
-        space: S,
-        params: Params,
-        start: JointVector,
-        seed: u64,
-        truth: Option<Model>,
-    ) -> Self {
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-        let mut population = Population::new();
-        let mut search = Search::Paper(ModelBank::new());
-        if params.strategy == Strategy::Exact {
-            search = Search::Exact(Exact::empty(params.exact));
-            if let Search::Exact(exact) = &mut search
-                && !exact.init(&space, &robot)
-            {
-                search = Search::Paper(ModelBank::new());
-            }
-        }
-        if let Search::Paper(bank) = &mut search {
-            seed_population(&space, &params, &mut population, bank, &mut rng);
-        }
-        Identifier {
+        Ok(Identifier {
             robot,
             world,
             space,
             params,
             truth,
-            population,
-            search,
-            rng,
+            population: Population::new(),
+            search: Search::Unseeded,
+            rng: Xoshiro256PlusPlus::seed_from_u64(seed),
             scratch: PosedRobot::default(),
             q0: start,
-            state: State::Ready,
+            state: State::Unseeded,
             iteration: 1,
             test_in_iteration: 0,
             tests: 0,
@@ -322,16 +322,45 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>
             leader: None,
             last_fittest: None,
             evolution: EvolutionStats::default(),
+        })
+    }
+
+    /// Sets up the exact scores (the paper's strategy when the space is not
+    /// a product over arms or too large for them), or draws the first
+    /// population, in place.
+    fn seed(&mut self) {
+        if !matches!(self.state, State::Unseeded) {
+            return;
+        }
+        self.state = State::Ready;
+        if self.params.strategy == Strategy::Exact {
+            self.search = Search::Exact(Exact::empty(self.params.exact));
+            if let Search::Exact(exact) = &mut self.search
+                && exact.init(&self.space, &self.robot)
+            {
+                return;
+            }
+        }
+        self.search = Search::Paper(ModelBank::new());
+        if let Search::Paper(bank) = &mut self.search {
+            seed_population(
+                &self.space,
+                &self.params,
+                &mut self.population,
+                bank,
+                &mut self.rng,
+            );
         }
     }
 
     /// The next thing to do. Computing a new test runs Algorithm 1 (the
     /// expensive part); asking again before `observe` returns the same move.
     pub fn next_action(&mut self) -> Action {
+        self.seed();
         match &self.state {
             State::Finished(reason) => Action::Finished(self.outcome_with(*reason)),
             State::Moving(pending) => Action::MoveTo(pending.target()),
-            State::Ready => {
+            State::Unseeded | State::Ready => {
                 if let Search::Exact(exact) = &mut self.search {
                     let test = exact.select(
                         &self.space,
@@ -386,7 +415,7 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>
                 test,
                 collided,
             ),
-            (Pending::Exact(_), Search::Paper(_)) => {}
+            (Pending::Exact(_), Search::Paper(_) | Search::Unseeded) => {}
         }
         self.q0 = self.robot.clamp(reading);
         self.tests = self.tests.saturating_add(1);
@@ -540,6 +569,7 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>
             strategy: match self.search {
                 Search::Exact(_) => Strategy::Exact,
                 Search::Paper(_) => Strategy::Paper,
+                Search::Unseeded => self.params.strategy,
             },
             fittest,
             iterations: self.iteration,
@@ -548,6 +578,7 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>
             models_examined: match &self.search {
                 Search::Paper(bank) => bank.len(),
                 Search::Exact(exact) => exact.candidates(),
+                Search::Unseeded => 0,
             },
             truth_found_at: self.truth_found_at,
             confident: self.confident,
@@ -585,7 +616,7 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>
     pub fn exact(&self) -> Option<&Exact<E>> {
         match &self.search {
             Search::Exact(exact) => Some(exact),
-            Search::Paper(_) => None,
+            Search::Paper(_) | Search::Unseeded => None,
         }
     }
 
@@ -724,6 +755,26 @@ mod tests {
     }
 
     fn run(params: Params, seed: u64, truth: Model, give_truth: bool) -> Run {
+        run_built(params, seed, truth, give_truth, Small::new)
+    }
+
+    type Constructor = fn(
+        Robot,
+        World,
+        OrderSpace,
+        Params,
+        JointVector,
+        u64,
+        Option<Model>,
+    ) -> Result<Small, Error>;
+
+    fn run_built(
+        params: Params,
+        seed: u64,
+        truth: Model,
+        give_truth: bool,
+        build: Constructor,
+    ) -> Run {
         let (robot, world, space, start) = problem();
         let mut plant = Plant::new(
             robot.clone(),
@@ -735,7 +786,7 @@ mod tests {
             seed,
         )
         .unwrap();
-        let mut identifier = Small::new(
+        let mut identifier = build(
             robot,
             world,
             space,
@@ -797,6 +848,28 @@ mod tests {
             run.outcome.iterations * params.tests_per_iteration
         );
         assert_eq!(run.outcome.fittest, run.ends.last().unwrap().1.fittest);
+    }
+
+    #[test]
+    fn an_unseeded_identifier_runs_as_a_seeded_one() {
+        for strategy in [Strategy::Paper, Strategy::Exact] {
+            let mut params = params();
+            params.strategy = strategy;
+            params.stop_rule = StopRule::Confident;
+            let truth = truth(3);
+            let (robot, world, space, start) = problem();
+            let unseeded = Small::unseeded(robot, world, space, params, start, 5, None).unwrap();
+            assert_eq!(
+                unseeded.population().len(),
+                0,
+                "{strategy:?}: nothing drawn yet"
+            );
+            assert_eq!(
+                run_built(params, 5, truth, false, Small::unseeded),
+                run(params, 5, truth, false),
+                "{strategy:?}"
+            );
+        }
     }
 
     #[test]
