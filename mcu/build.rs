@@ -10,13 +10,16 @@
 //! are written with `{:?}`, which prints the shortest decimal that reads
 //! back as the same `f32`.
 
-use bodyschema_host::config::Problem;
-use bodyschema_host::space::AnySpace;
+// A build script reports a bad config or an unwritable OUT_DIR by failing.
+#![allow(clippy::expect_used, clippy::unwrap_used, clippy::indexing_slicing)]
+
 use bodyschema_core::geometry::{Point, Pose, Vector};
 use bodyschema_core::identify::{Params, StopRule};
 use bodyschema_core::kinematics::{Axis, JointKind, JointReading};
 use bodyschema_core::space::ModelSpace;
 use bodyschema_core::world::Shape;
+use bodyschema_host::config::Problem;
+use bodyschema_host::space::AnySpace;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 

@@ -56,11 +56,11 @@ ram_static=$(( $(size_or_zero .data) + $(size_or_zero .bss) + $(size_or_zero .un
 
 # problem strategy robot extra-words
 runs=(
-    "order exact plant iterations=1 tests_per_iteration=3"
+    "order exact plant iterations=1 tests_per_iteration=2"
     "order paper plant iterations=1"
-    "axes exact plant iterations=1 tests_per_iteration=5"
+    "axes exact plant iterations=1 tests_per_iteration=3"
     "axes paper plant iterations=3"
-    "axes exact can iterations=1 tests_per_iteration=3"
+    "axes exact can iterations=1 tests_per_iteration=2"
 )
 
 field() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<<"$2"; }
@@ -83,6 +83,7 @@ for run in "${runs[@]}"; do
     tests=$(field tests "$line")
     reason=$(field reason "$line")
     stack=$(field stack_peak_bytes "$line")
+    stack_build=$(field stack_build_bytes "$line")
     selection=$(field selection_instructions "$line")
     mean=$(field selection_instructions_mean "$line")
     ram=$(( ram_static + stack ))
@@ -98,8 +99,8 @@ for run in "${runs[@]}"; do
         verdict="FAIL: $(IFS=,; echo "${verdicts[*]}")"
         failed=1
     fi
-    echo "mcu: $problem $strategy $robot: tests $tests ($reason), truth $truth, RAM $ram_static static + $stack stack = $ram B, flash $flash B, selection max $selection instr (~${ms} ms at 168 MHz), mean $mean: $verdict"
-    objects+=("{\"problem\": \"$problem\", \"strategy\": \"$strategy\", \"robot\": \"$robot\", \"seed\": 1, \"run\": \"$extra\", \"reason\": \"$reason\", \"identified_truth\": $truth, \"tests\": $tests, \"ram_static_bytes\": $ram_static, \"stack_peak_bytes\": $stack, \"flash_bytes\": $flash, \"selection_instructions\": $selection, \"selection_instructions_mean\": $mean, \"identified\": \"$(field identified "$line")\", \"truth\": \"$(field truth "$line")\"}")
+    echo "mcu: $problem $strategy $robot: tests $tests ($reason), truth $truth, RAM $ram_static static + $stack stack (build $stack_build) = $ram B, flash $flash B, selection max $selection instr (~${ms} ms at 168 MHz), mean $mean: $verdict"
+    objects+=("{\"problem\": \"$problem\", \"strategy\": \"$strategy\", \"robot\": \"$robot\", \"seed\": 1, \"run\": \"$extra\", \"reason\": \"$reason\", \"identified_truth\": $truth, \"tests\": $tests, \"ram_static_bytes\": $ram_static, \"stack_peak_bytes\": $stack, \"stack_build_bytes\": $stack_build, \"flash_bytes\": $flash, \"selection_instructions\": $selection, \"selection_instructions_mean\": $mean, \"identified\": \"$(field identified "$line")\", \"truth\": \"$(field truth "$line")\"}")
 done
 
 if [ -n "$json" ]; then

@@ -25,6 +25,9 @@ mod joints;
 mod measure;
 
 mod problems {
+    // The configs' numbers as written: Baxter's -1.570796 is its joint
+    // limit, not an approximate π/2.
+    #![allow(clippy::approx_constant)]
     /// What the generated problem modules use.
     mod prelude {
         pub use bodyschema_core::evolve::EvolutionParams;
@@ -108,6 +111,8 @@ struct Request {
     tests_per_iteration: Option<u32>,
     /// Print a line per test.
     progress: bool,
+    /// Print the sizes of the parts instead of running.
+    sizes: bool,
 }
 
 /// What the semihosting command line may hold.
@@ -127,6 +132,7 @@ fn parse(line: &str) -> Result<Request, &str> {
         iterations: None,
         tests_per_iteration: None,
         progress: false,
+        sizes: false,
     };
     for word in line.split_ascii_whitespace() {
         let Some((key, value)) = word.split_once('=') else {
@@ -143,6 +149,7 @@ fn parse(line: &str) -> Result<Request, &str> {
                 request.tests_per_iteration = Some(v.parse().ok().filter(|&n| n > 0).ok_or(word)?)
             }
             ("progress", "1") => request.progress = true,
+            ("sizes", "1") => request.sizes = true,
             ("seed", v) => request.seed = v.parse().map_err(|_| word)?,
             ("iterations", v) => {
                 request.iterations = Some(v.parse().ok().filter(|&n| n > 0).ok_or(word)?)
@@ -182,6 +189,10 @@ fn main() -> ! {
 fn run(clock: Clock) -> Result<bool, &'static str> {
     let mut buffer = [0u8; CMDLINE];
     let request = parse(command_line(&mut buffer)).map_err(|_| "bad command line word")?;
+    if request.sizes {
+        print_sizes();
+        return Ok(true);
+    }
     match request.problem {
         ProblemName::Order => {
             use problems::order as p;
@@ -274,12 +285,27 @@ fn identify<
     let identifier = built
         .as_mut()
         .map_err(|_| "the identifier refused the problem")?;
+    // The stack the build took, then the paint again for the run's own.
+    let build_stack = measure::stack_peak();
+    measure::paint_stack();
     let (outcome, selections) = match request.robot {
         RobotName::Plant => drive_plant(identifier, &plant, clock, request.progress)?,
         RobotName::Can => drive_can(identifier, &plant, clock, request.progress)?,
     };
     let found = outcome.fittest == truth;
-    report(problem.name, &request, &outcome, &truth, &selections, clock);
+    let stack = Stack {
+        build: build_stack,
+        run: measure::stack_peak(),
+    };
+    report(
+        problem.name,
+        &request,
+        &outcome,
+        &truth,
+        &selections,
+        &stack,
+        clock,
+    );
     Ok(found)
 }
 
@@ -325,7 +351,8 @@ fn draw<S: ModelSpace>(
     .ok_or("no true model is free at the start")
 }
 
-/// Out of line: its temporaries are gone before the first selection.
+/// Out of line: its temporaries are gone before the first selection. The
+/// identifier seeds itself, in its slot, at the first `next_action`.
 #[inline(never)]
 fn build<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>(
     parts: Parts<S>,
@@ -334,7 +361,7 @@ fn build<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankK
     seed: u64,
     truth: Model,
 ) -> Result<Identifier<S, P, B, E, K>, IdentifierError> {
-    Identifier::new(
+    Identifier::unseeded(
         parts.robot,
         parts.world,
         parts.space,
@@ -458,6 +485,14 @@ fn drive<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankK
     }
 }
 
+/// Peak stack of the build and of the run after it (`None`: the stack
+/// reached the statics).
+#[derive(Clone, Copy, Debug)]
+struct Stack {
+    build: Option<usize>,
+    run: Option<usize>,
+}
+
 #[inline(never)]
 fn report(
     problem: &str,
@@ -465,6 +500,7 @@ fn report(
     outcome: &Outcome,
     truth: &Model,
     selections: &Selections,
+    stack: &Stack,
     clock: &Clock,
 ) {
     let image = measure::image();
@@ -490,16 +526,42 @@ fn report(
     hprint!(" truth=");
     print_model(truth);
     let mean = selections.total / u64::from(selections.count.max(1));
+    let peak = |depth: Option<usize>| depth.unwrap_or(image.stack_room);
     hprintln!(
-        " ram_static_bytes={} stack_peak_bytes={} stack_room_bytes={} flash_bytes={} selections={} selection_instructions={} selection_instructions_mean={} instructions_per_tick={}",
+        " ram_static_bytes={} stack_peak_bytes={} stack_build_bytes={} stack_run_bytes={} stack_room_bytes={} flash_bytes={} selections={} selection_instructions={} selection_instructions_mean={} instructions_per_tick={}",
         image.ram_static,
-        measure::stack_peak().unwrap_or(image.stack_room),
+        peak(stack.build).max(peak(stack.run)),
+        peak(stack.build),
+        peak(stack.run),
         image.stack_room,
         image.flash,
         selections.count,
         selections.largest,
         mean,
         clock.instructions_per_tick(),
+    );
+}
+
+/// The sizes on the target of what the RAM holds (`sizes=1`).
+fn print_sizes() {
+    use bodyschema_core::evolve::{ModelBank, Population};
+    use bodyschema_core::exact::Exact;
+    use bodyschema_core::kinematics::PosedRobot;
+    use problems::{axes, order};
+    hprintln!(
+        "bodyschema-mcu: sizes order_identifier={} axes_identifier={} order_population={} axes_population={} order_bank={} axes_bank={} order_exact={} axes_exact={} robot={} world={} posed_robot={} plant={}",
+        size_of::<OrderIdentifier>(),
+        size_of::<AxesIdentifier>(),
+        size_of::<Population<{ order::POPULATION }>>(),
+        size_of::<Population<{ axes::POPULATION }>>(),
+        size_of::<ModelBank<{ order::BANK }, order::Key>>(),
+        size_of::<ModelBank<{ axes::BANK }, axes::Key>>(),
+        size_of::<Exact<{ order::EXACT }>>(),
+        size_of::<Exact<{ axes::EXACT }>>(),
+        size_of::<Robot>(),
+        size_of::<World>(),
+        size_of::<PosedRobot>(),
+        size_of::<Plant>(),
     );
 }
 
