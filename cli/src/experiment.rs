@@ -1,4 +1,4 @@
-use super::{CliError, progress_bar, thread_pool};
+use super::{CliError, NoiseArgs, progress_bar, thread_pool};
 use bodyschema_host::config::{SpaceName, StrategyName, check_trials};
 use bodyschema_host::experiment::{Machine, Report, RowSpec, Spec, report, run_row};
 use bodyschema_host::output::check_dir;
@@ -44,6 +44,8 @@ struct RunArgs {
     /// shipped table2 files name `paper`].
     #[arg(long, value_enum)]
     strategy: Option<StrategyName>,
+    #[command(flatten)]
+    noise: NoiseArgs,
 }
 
 #[derive(Debug, Clone, Copy, clap::ValueEnum)]
@@ -71,6 +73,10 @@ fn table(args: RunArgs) -> Result<(), CliError> {
         for row in &mut spec.rows {
             row.strategy = Some(strategy);
         }
+    }
+    let noise = args.noise.overrides()?;
+    for row in &mut spec.rows {
+        row.noise = noise;
     }
     let trials = args.trials.unwrap_or(spec.table1.trials);
     check_trials(trials).map_err(|message| format!("--trials {trials}: {message}"))?;
@@ -125,7 +131,7 @@ fn run_one(
     trials: usize,
     seed: u64,
 ) -> Result<bodyschema_host::experiment::RowResult, CliError> {
-    let bar = progress_bar(trials as u64, &row.label());
+    let bar = progress_bar(trials as u64, &row.label(), "trials");
     let result = pool.install(|| run_row(spec, row, trials, seed, &|_| bar.inc(1)))?;
     let s = &result.summary;
     bar.finish();

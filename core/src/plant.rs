@@ -8,6 +8,16 @@
 //! on their encoders, so after a free move the encoder reads the command and
 //! the true position is off by an error drawn from the sensor PDF.
 //!
+//! The collision sensor may be wrong ([`SensorNoise`]): on a free move it
+//! may fire anyway (a false contact, at a uniformly drawn point of the
+//! path, where the arm stops and goes back as after a real one), and on a
+//! move that touches it may stay silent (a missed contact: the obstacle
+//! stops the arm, which goes back to its start, but the verdict reads
+//! free). Either way only the verdict is wrong: the reading is where the
+//! arm really is. The errors come from a stream of their own, drawn on
+//! every move, so the encoder errors and the moves of a seeded run do not
+//! depend on the rates.
+//!
 //! Not here: timing, velocities, the bus. The module simulator adds those.
 
 use crate::collision::model_collides;
@@ -29,6 +39,8 @@ pub enum PlantError {
     StartOutsideLimits,
     /// The increment is not a finite number of at least [`MIN_INCREMENT`].
     BadIncrement,
+    /// A sensor error rate is not a probability.
+    BadNoiseRate,
 }
 
 impl core::fmt::Display for PlantError {
@@ -39,14 +51,56 @@ impl core::fmt::Display for PlantError {
             }
             PlantError::StartOutsideLimits => "the start configuration is outside the joint limits",
             PlantError::BadIncrement => "the plant increment must be at least 0.0001",
+            PlantError::BadNoiseRate => "a sensor error rate must be a number from 0 to 1",
         })
+    }
+}
+
+/// How often the collision sensor is wrong: the probability that a free
+/// move reports a contact (`false_contact`) and that a move that touches
+/// reports none (`missed_contact`), each move drawn independently.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SensorNoise {
+    false_contact: f32,
+    missed_contact: f32,
+}
+
+impl SensorNoise {
+    /// A perfect sensor.
+    pub const NONE: SensorNoise = SensorNoise {
+        false_contact: 0.0,
+        missed_contact: 0.0,
+    };
+
+    /// Errors: a rate that is not in `0..=1`.
+    pub fn new(false_contact: f32, missed_contact: f32) -> Result<SensorNoise, PlantError> {
+        let probability = |p: f32| (0.0..=1.0).contains(&p);
+        if probability(false_contact) && probability(missed_contact) {
+            Ok(SensorNoise {
+                false_contact,
+                missed_contact,
+            })
+        } else {
+            Err(PlantError::BadNoiseRate)
+        }
+    }
+
+    pub fn false_contact(&self) -> f32 {
+        self.false_contact
+    }
+
+    pub fn missed_contact(&self) -> f32 {
+        self.missed_contact
     }
 }
 
 /// What one move did.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MoveResult {
+    /// What the collision sensor reported.
     pub collided: bool,
+    /// Whether that report is wrong (a false or a missed contact).
+    pub sensor_error: bool,
     /// The encoder reading once the robot has stopped.
     pub reading: JointVector,
     /// Joint-space distance travelled, there and back after a contact.
@@ -63,8 +117,13 @@ pub struct Plant {
     increment: f32,
     sensor: SensorPdf,
     rng: Xoshiro256PlusPlus,
+    noise: SensorNoise,
+    noise_rng: Xoshiro256PlusPlus,
     scratch: PosedRobot,
 }
+
+/// Mixed into the seed of the sensor-error stream.
+const NOISE_STREAM: u64 = 0x6e01_5e5e_75a1_f11d;
 
 impl Plant {
     /// A robot at rest whose encoders read `start` (taken as exact there).
@@ -92,12 +151,24 @@ impl Plant {
             increment,
             sensor,
             rng: Xoshiro256PlusPlus::seed_from_u64(seed),
+            noise: SensorNoise::NONE,
+            noise_rng: Xoshiro256PlusPlus::seed_from_u64(seed ^ NOISE_STREAM),
             scratch: PosedRobot::default(),
         };
         if plant.in_contact(&start) {
             return Err(PlantError::StartInCollision);
         }
         Ok(plant)
+    }
+
+    /// The same robot with a collision sensor that errs at these rates.
+    pub fn with_noise(mut self, noise: SensorNoise) -> Plant {
+        self.noise = noise;
+        self
+    }
+
+    pub fn noise(&self) -> SensorNoise {
+        self.noise
     }
 
     /// Whether the true robot at true joint positions `q` touches anything.
@@ -133,26 +204,42 @@ impl Plant {
             .map(|(a, b)| libm::fabsf(a - b))
             .fold(0.0f32, f32::max);
         let steps = libm::ceilf(largest_step / self.increment).max(1.0) as u32;
-        for k in 1..=steps {
-            let fraction = k as f32 / steps as f32;
-            if self.in_contact(&start.lerp(&true_target, fraction)) {
-                // Stop, then servo back to the start reading: there and back
-                // over `fraction` of the commanded move, measured like a free
-                // move (reading to command).
-                return MoveResult {
-                    collided: true,
-                    reading: self.reading,
-                    travelled: 2.0 * fraction * self.reading.distance(&command),
-                };
+        // Drawn on every move, whatever the rates.
+        let error_draw = crate::random::unit(&mut self.noise_rng);
+        let false_at = 1.0 - crate::random::unit(&mut self.noise_rng);
+        let contact = (1..=steps)
+            .map(|k| k as f32 / steps as f32)
+            .find(|&fraction| self.in_contact(&start.lerp(&true_target, fraction)));
+        // Stopped at `fraction` of the move, then servoed back to the start
+        // reading: there and back over `fraction` of the commanded move,
+        // measured like a free move (reading to command).
+        let back = |plant: &Plant, fraction: f32, collided: bool| MoveResult {
+            collided,
+            sensor_error: false,
+            reading: plant.reading,
+            travelled: 2.0 * fraction * plant.reading.distance(&command),
+        };
+        match contact {
+            Some(fraction) if error_draw < self.noise.missed_contact => MoveResult {
+                sensor_error: true,
+                ..back(self, fraction, false)
+            },
+            Some(fraction) => back(self, fraction, true),
+            None if error_draw < self.noise.false_contact => MoveResult {
+                sensor_error: true,
+                ..back(self, false_at, true)
+            },
+            None => {
+                let travelled = self.reading.distance(&command);
+                self.position = true_target;
+                self.reading = command;
+                MoveResult {
+                    collided: false,
+                    sensor_error: false,
+                    reading: command,
+                    travelled,
+                }
             }
-        }
-        let travelled = self.reading.distance(&command);
-        self.position = true_target;
-        self.reading = command;
-        MoveResult {
-            collided: false,
-            reading: command,
-            travelled,
         }
     }
 
@@ -193,332 +280,4 @@ pub fn draw_truth<S: ModelSpace + ?Sized>(
 }
 
 #[cfg(test)]
-mod tests {
-    #![allow(
-        clippy::unwrap_used,
-        clippy::indexing_slicing,
-        clippy::panic,
-        clippy::expect_used
-    )]
-
-    use super::*;
-    use crate::geometry::{Point, Pose, Sphere};
-    use crate::kinematics::Axis;
-    use crate::space::OrderSpace;
-    use crate::testing::{self, q};
-    use crate::world::Shape;
-
-    const INCREMENT: f32 = 0.001;
-
-    /// One straight 0.3 m link about X (it swings in the y-z plane,
-    /// direction (0, -sin q, cos q)), and a ball of radius 0.03 at 0.2 m in
-    /// the direction q = 0.6: the link (radius 0.03) touches it while
-    /// 0.2 sin|q - 0.6| <= 0.06, from q = 0.6 - asin(0.3) ≈ 0.2953.
-    fn swing(accuracy: f32) -> (Robot, World) {
-        let robot =
-            testing::straight_robot(&[(Pose::identity(), &[0.3])], 0.03, Axis::X, accuracy, 1);
-        let center = Point::new(0.0, -0.2 * libm::sinf(0.6), 0.2 * libm::cosf(0.6));
-        let world = World::new(&[Shape::Sphere(Sphere::new(center, 0.03))]).unwrap();
-        (robot, world)
-    }
-
-    fn plant(accuracy: f32, start: f32, seed: u64) -> Plant {
-        let (robot, world) = swing(accuracy);
-        let truth = Model::nominal(&robot);
-        Plant::new(
-            robot,
-            world,
-            truth,
-            q(&[start]),
-            INCREMENT,
-            SensorPdf::Uniform,
-            seed,
-        )
-        .unwrap()
-    }
-
-    /// The first contact angle going up from `from`, by bisection on the
-    /// geometry alone.
-    fn contact_angle(plant: &mut Plant, from: f32) -> f32 {
-        let (mut free, mut touching) = (from, 0.6);
-        assert!(!plant.in_contact(&q(&[free])) && plant.in_contact(&q(&[touching])));
-        for _ in 0..40 {
-            let mid = 0.5 * (free + touching);
-            if plant.in_contact(&q(&[mid])) {
-                touching = mid;
-            } else {
-                free = mid;
-            }
-        }
-        touching
-    }
-
-    #[test]
-    fn a_move_into_an_obstacle_stops_reports_and_goes_back() {
-        let mut plant = plant(0.0, 0.0, 1);
-        let contact = contact_angle(&mut plant, 0.0);
-        assert!(
-            (contact - (0.6 - libm::asinf(0.3))).abs() < 1e-3,
-            "geometry: {contact}"
-        );
-
-        let result = plant.execute(&q(&[1.5]));
-        assert!(result.collided);
-        assert_eq!(result.reading, q(&[0.0]), "the start reading");
-        assert_eq!(plant.position(), &q(&[0.0]), "back where it started");
-        assert_eq!(plant.reading(), &q(&[0.0]));
-        // There and back to the first increment past the contact.
-        let to_contact = result.travelled / 2.0;
-        assert!(
-            to_contact >= contact - 1e-4 && to_contact <= contact + INCREMENT + 1e-4,
-            "{to_contact} vs contact at {contact}"
-        );
-
-        // A free move, then the contact from there.
-        let result = plant.execute(&q(&[-1.0]));
-        assert!(!result.collided);
-        assert_eq!(result.reading, q(&[-1.0]));
-        assert_eq!(plant.position(), &q(&[-1.0]), "exact encoders");
-        assert!((result.travelled - 1.0).abs() < 1e-6);
-        let result = plant.execute(&q(&[1.5]));
-        assert!(result.collided);
-        assert_eq!(result.reading, q(&[-1.0]));
-        let to_contact = result.travelled / 2.0;
-        assert!(
-            to_contact >= contact + 1.0 - 1e-4 && to_contact <= contact + 1.0 + INCREMENT + 1e-4,
-            "{to_contact} vs contact at {}",
-            contact + 1.0
-        );
-    }
-
-    #[test]
-    fn a_free_move_reads_the_command_and_is_off_by_at_most_the_accuracy() {
-        let accuracy = 0.05;
-        for seed in 0..50 {
-            let mut plant = plant(accuracy, 0.0, seed);
-            for command in [-0.5, -2.0, 0.1, -10.0] {
-                let result = plant.execute(&q(&[command]));
-                let expected = command.max(-3.0);
-                assert!(!result.collided, "command {command}");
-                assert_eq!(result.reading, q(&[expected]), "the command, clamped");
-                assert_eq!(plant.reading(), &q(&[expected]));
-                let position = plant.position().get(0);
-                assert!((position - expected).abs() <= accuracy * (1.0 + 1e-5));
-                assert!(plant.robot().within_limits(plant.position()));
-            }
-        }
-    }
-
-    #[test]
-    fn travelled_to_a_contact_is_measured_from_where_the_robot_is() {
-        // After a free move the true position is off the reading by up to
-        // Δq; the distance to the contact must still come out right.
-        let accuracy = 0.05;
-        let mut offsets = 0;
-        for seed in 0..40 {
-            let mut plant = plant(accuracy, 0.0, seed);
-            assert!(!plant.execute(&q(&[0.05])).collided);
-            let position = *plant.position();
-            let start = position.get(0);
-            offsets += usize::from((start - 0.05).abs() > 0.02);
-            let contact = contact_angle(&mut plant, start);
-            let result = plant.execute(&q(&[2.9]));
-            assert!(result.collided);
-            assert_eq!(result.reading, q(&[0.05]));
-            assert_eq!(plant.position(), &position, "the true position is kept");
-            // The commanded and the true path differ in length by at most
-            // 2Δq out of 2.85: 4 %.
-            let expected = contact - start;
-            let to_contact = result.travelled / 2.0;
-            assert!(
-                (to_contact - expected).abs() <= 0.04 * expected + 2.0 * INCREMENT,
-                "seed {seed}: travelled {to_contact} to a contact {expected} away"
-            );
-        }
-        assert!(offsets > 5, "premise: readings off the true position");
-    }
-
-    #[test]
-    fn new_refuses_bad_starts_and_increments() {
-        let (robot, world) = swing(0.01);
-        let truth = Model::nominal(&robot);
-        let new = |start: JointVector, increment: f32| {
-            Plant::new(
-                robot.clone(),
-                world.clone(),
-                truth,
-                start,
-                increment,
-                SensorPdf::Uniform,
-                0,
-            )
-            .err()
-        };
-        assert_eq!(
-            new(q(&[0.6]), INCREMENT),
-            Some(PlantError::StartInCollision)
-        );
-        assert_eq!(
-            new(q(&[3.5]), INCREMENT),
-            Some(PlantError::StartOutsideLimits)
-        );
-        assert_eq!(
-            new(q(&[0.0, 0.0]), INCREMENT),
-            Some(PlantError::StartOutsideLimits)
-        );
-        assert_eq!(
-            new(q(&[f32::NAN]), INCREMENT),
-            Some(PlantError::StartOutsideLimits)
-        );
-        for increment in [
-            0.0,
-            -0.1,
-            1e-30,
-            MIN_INCREMENT * 0.5,
-            f32::NAN,
-            f32::INFINITY,
-        ] {
-            assert_eq!(new(q(&[0.0]), increment), Some(PlantError::BadIncrement));
-        }
-        assert_eq!(new(q(&[0.0]), MIN_INCREMENT), None);
-        assert_eq!(new(q(&[0.0]), INCREMENT), None);
-    }
-
-    /// Under either joint reading the plant, `model_collides` and the
-    /// batch predictor agree on every model at every joint vector, so a
-    /// model equal to the truth predicts exactly what the robot does; and
-    /// the two readings are different kinematics for a moved module.
-    #[test]
-    fn predictions_and_the_plant_share_the_joint_reading() {
-        use crate::kinematics::JointReading;
-        use crate::predict::Predictor;
-        let world = testing::baxter_like_world();
-        let start = testing::baxter_like_start();
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(17);
-        let by_module = testing::baxter_like();
-        let by_position = by_module.clone().with_joint_reading(JointReading::Position);
-        let space = OrderSpace::new(&by_module).unwrap();
-        let models = testing::families(&space, &mut rng, 6, 5);
-        let members: std::vec::Vec<u16> = (0..models.len() as u16).collect();
-        let mut scratch = PosedRobot::default();
-        let (mut differ, mut collide, mut agree) = (0, 0, 0);
-        for robot in [&by_module, &by_position] {
-            let truth = draw_truth(&space, robot, &world, &start, &mut rng, 1000).unwrap();
-            let mut plant = Plant::new(
-                robot.clone(),
-                world.clone(),
-                truth,
-                start,
-                INCREMENT,
-                SensorPdf::Uniform,
-                0,
-            )
-            .unwrap();
-            let mut predictor: Predictor<'_, 48, 512> = Predictor::new(robot, &world, &models);
-            predictor.plan(&members);
-            for _ in 0..200 {
-                let mut target = start;
-                for (value, module) in target.as_mut_slice().iter_mut().zip(robot.modules()) {
-                    *value =
-                        crate::random::uniform(&mut rng, module.joint.lower, module.joint.upper);
-                }
-                let q = start.lerp(&target, crate::random::uniform(&mut rng, 0.0, 0.6));
-                let motions = JointMotions::new(robot, &q);
-                let truth_collides = model_collides(robot, &world, &truth, &motions, &mut scratch);
-                assert_eq!(plant.in_contact(&q), truth_collides);
-                collide += usize::from(truth_collides);
-                let mut undecided = std::vec![true; members.len()];
-                predictor.find_contacts(&motions, &mut undecided, &mut scratch);
-                for (model, free) in models.iter().zip(&undecided) {
-                    let collides = model_collides(robot, &world, model, &motions, &mut scratch);
-                    assert_eq!(*free, !collides, "{model} at {q:?}");
-                    let other = if robot.joint_reading() == JointReading::Module {
-                        &by_position
-                    } else {
-                        &by_module
-                    };
-                    let other_motions = JointMotions::new(other, &q);
-                    let elsewhere =
-                        model_collides(other, &world, model, &other_motions, &mut scratch);
-                    differ += usize::from(collides != elsewhere);
-                    agree += usize::from(collides == elsewhere);
-                }
-            }
-        }
-        assert!(
-            collide > 20,
-            "premise: the truth collides sometimes ({collide})"
-        );
-        assert!(
-            differ > 100 && agree > 100,
-            "premise: the readings differ ({differ} of {})",
-            differ + agree
-        );
-    }
-
-    #[test]
-    fn draw_truth_returns_models_free_at_the_start() {
-        let robot = testing::robot(1, 4);
-        let world = testing::world();
-        let space = OrderSpace::new(&robot).unwrap();
-        let mut rng = Xoshiro256PlusPlus::seed_from_u64(2);
-        let mut scratch = PosedRobot::default();
-        // A start where some orders touch the block, the floor or
-        // themselves and some do not.
-        let colliding_at = |start: &JointVector, scratch: &mut PosedRobot| {
-            let motions = JointMotions::new(&robot, start);
-            (0..space.size())
-                .filter(|&r| {
-                    model_collides(&robot, &world, &space.unrank(r).unwrap(), &motions, scratch)
-                })
-                .count() as u64
-        };
-        let start = (0..10_000)
-            .map(|_| {
-                let values: std::vec::Vec<f32> = robot
-                    .modules()
-                    .iter()
-                    .map(|_| crate::random::uniform(&mut rng, -2.0, 2.0))
-                    .collect();
-                q(&values)
-            })
-            .find(|start| {
-                let n = colliding_at(start, &mut scratch);
-                n > 0 && n < space.size()
-            })
-            .expect("a start where some, not all, models collide");
-        for _ in 0..100 {
-            let truth = draw_truth(&space, &robot, &world, &start, &mut rng, 1000).unwrap();
-            let motions = JointMotions::new(&robot, &start);
-            assert!(!model_collides(
-                &robot,
-                &world,
-                &truth,
-                &motions,
-                &mut scratch
-            ));
-            let plant = Plant::new(
-                robot.clone(),
-                world.clone(),
-                truth,
-                start,
-                0.01,
-                SensorPdf::Uniform,
-                0,
-            );
-            assert!(plant.is_ok());
-        }
-
-        // Buried in a ball: no model is free.
-        let ball =
-            World::new(&[Shape::Sphere(Sphere::new(Point::new(0.0, 0.0, 0.5), 2.0))]).unwrap();
-        assert_eq!(
-            draw_truth(&space, &robot, &ball, &start, &mut rng, 50),
-            None
-        );
-        assert_eq!(
-            draw_truth(&space, &robot, &world, &start, &mut rng, 0),
-            None
-        );
-    }
-}
+mod tests;

@@ -1,5 +1,6 @@
 //! Why the driver stopped: every error names the modules concerned.
 
+use super::RETRIES;
 use bodyschema_core::wire::Faults;
 use std::fmt;
 use std::time::Duration;
@@ -29,6 +30,8 @@ pub enum DriverError {
     },
     /// A module's heartbeat stopped.
     Lost { module: String, silent: Duration },
+    /// A module's heartbeat says it is in its power-on state again.
+    Restarted { module: String },
     /// A module reported a fault.
     ModuleFault { module: String, faults: Faults },
     /// A module did not reach its goal in time.
@@ -88,9 +91,14 @@ impl fmt::Display for DriverError {
                 timeout,
             } => write!(
                 f,
-                "{} sent no state reply to setpoint {sequence} within {} ms",
+                "{} sent no state reply to setpoint {sequence} within {} ms ({RETRIES} repeats)",
                 modules.join(", "),
                 timeout.as_millis()
+            ),
+            DriverError::Restarted { module } => write!(
+                f,
+                "{module} restarted during the run (its heartbeat reports the power-on state): \
+                 what it did since is unknown"
             ),
             DriverError::Lost { module, silent } => write!(
                 f,

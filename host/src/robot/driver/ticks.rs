@@ -3,7 +3,7 @@
 //! the heartbeat and reply timeouts, and the fault check of every reply.
 
 use super::motion::distance;
-use super::{Driver, DriverError, Event, Phase, Tick, earliest};
+use super::{Driver, DriverError, Event, Phase, RETRIES, Tick, earliest};
 use crate::bus::Frame;
 use bodyschema_core::wire::{Message, Setpoint};
 use std::time::Instant;
@@ -39,7 +39,15 @@ impl Driver {
                 });
                 return None;
             }
-            return earliest(next, deadline);
+            if now >= tick.retry_at && tick.retries < RETRIES {
+                self.repeat_tick(now);
+            }
+            let retry_at = self
+                .tick
+                .as_ref()
+                .filter(|t| t.retries < RETRIES)
+                .map_or(deadline, |t| t.retry_at.min(deadline));
+            return earliest(next, retry_at);
         }
         // A move replaces the next hold tick.
         if matches!(self.phase, Phase::Holding)
@@ -50,13 +58,39 @@ impl Driver {
         match self.queued.take() {
             Some((targets, at)) if now >= at => {
                 self.send_tick(now, targets);
-                earliest(next, now + self.cfg.reply_timeout)
+                earliest(next, now + self.retry_interval())
             }
             Some((targets, at)) => {
                 self.queued = Some((targets, at));
                 earliest(next, at)
             }
             None => next,
+        }
+    }
+
+    /// The outstanding tick's setpoints again, same sequence number.
+    fn repeat_tick(&mut self, now: Instant) {
+        let retry_at = now + self.retry_interval();
+        let Some(tick) = &mut self.tick else {
+            return;
+        };
+        tick.retries += 1;
+        tick.retry_at = retry_at;
+        let sequence = tick.sequence;
+        // To every module: the ones that have answered answer again and
+        // their watchdogs stay fed.
+        for (spec, &target) in self.cfg.modules.iter().zip(&self.commanded) {
+            let setpoint = Setpoint {
+                node: spec.node,
+                position: target.clamp(spec.lower, spec.upper),
+                speed_limit: spec.speed_limit,
+                sequence,
+            };
+            if let Ok(frame) = Message::Setpoint(setpoint).encode::<Frame>() {
+                self.transmit.push_back(frame);
+                self.stats.setpoints += 1;
+                self.stats.retransmitted += 1;
+            }
         }
     }
 
@@ -86,6 +120,8 @@ impl Driver {
         self.tick = Some(Tick {
             sequence: self.sequence,
             sent_at: now,
+            retry_at: now + self.retry_interval(),
+            retries: 0,
         });
     }
 
@@ -109,6 +145,7 @@ impl Driver {
         let Some(tick) = self.tick.take() else {
             return;
         };
+        self.completed_ticks += 1;
         let fault = self.nodes.iter().enumerate().find_map(|(i, n)| {
             let faults = n.reply?.faults;
             (!faults.is_empty()).then_some((i, faults))
