@@ -12,7 +12,9 @@ set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
 started=$(date +%s%N)
-"${CARGO:-cargo}" build --release --quiet -p bodyschema -p bodyschema-sim
+# The test profile, as `cargo test` builds the libraries: after the
+# workspace tests only the two binaries are compiled and linked.
+"${CARGO:-cargo}" build --profile test --quiet -p bodyschema -p bodyschema-sim
 built=$(date +%s%N)
 env_file=$(mktemp)
 trap 'rm -f "$env_file"' EXIT
@@ -24,7 +26,7 @@ trap 'rm -f "$env_file"' EXIT
 } >"$env_file"
 rc=0
 tests/vm/run-in-vm.sh --guest "$env_file" --log target/vm-logs/identify-guest.log \
-    --bin target/release/bodyschema --bin target/release/bodyschema-sim \
+    --bin target/debug/bodyschema --bin target/debug/bodyschema-sim \
     --file configs/arm4-order.toml:configs/arm4-order.toml --file configs/arm4.toml:configs/arm4.toml \
     --with-can-utils --timeout 600 "$@" || rc=$?
 done=$(date +%s%N)
