@@ -22,7 +22,7 @@
 //!   identified model's posterior has reached `exact.confidence` (checked
 //!   after every test).
 
-use crate::evolve::{EvolutionStats, ModelBank, Population, evolve};
+use crate::evolve::{BankKey, EvolutionStats, ModelBank, Population, evolve};
 use crate::exact::{Exact, ExactTest};
 use crate::kinematics::{JointVector, Model, PosedRobot, Robot};
 pub use crate::params::{PaperProblem, Parameter, Params};
@@ -73,6 +73,10 @@ pub enum Error {
         needed: usize,
         capacity: usize,
     },
+    /// The space has more models than the bank's key type can rank.
+    RanksTooWide {
+        models: u64,
+    },
     /// A parameter is out of range.
     Parameter(Parameter),
     /// The truth or the start is not a model of the space / not a valid
@@ -108,6 +112,10 @@ impl core::fmt::Display for Error {
                     "the model bank holds {capacity} models but the run may examine {needed}"
                 )
             }
+            Error::RanksTooWide { models } => write!(
+                f,
+                "the model bank's keys cannot hold the ranks of {models} models"
+            ),
             Error::Parameter(parameter) => write!(f, "{parameter}"),
             Error::TruthNotInSpace => f.write_str("the true model is not in the model space"),
             Error::StartOutsideLimits => {
@@ -175,6 +183,8 @@ pub struct IterationEnd {
 
 #[derive(Clone, Debug)]
 enum State<const P: usize> {
+    /// Built by [`Identifier::unseeded`]: the first `next_action` seeds.
+    Unseeded,
     Ready,
     Moving(Pending<P>),
     Finished(StopReason),
@@ -196,19 +206,30 @@ impl<const P: usize> Pending<P> {
     }
 }
 
-/// The identifier for a population of at most `P` models and a bank of `B`
-/// (the paper's strategy), or `E` candidates over all arms (the exact one).
+/// The state only one strategy needs: the paper's bank of examined models,
+/// or the exact strategy's scores. One is held at a time, so the identifier
+/// takes the larger of the two, not their sum.
 #[derive(Clone, Debug)]
-pub struct Identifier<S, const P: usize, const B: usize, const E: usize> {
+#[allow(clippy::large_enum_variant)] // no heap to box the larger one in
+enum Search<const B: usize, const E: usize, K> {
+    /// Built by [`Identifier::unseeded`]: neither yet.
+    Unseeded,
+    Paper(ModelBank<B, K>),
+    Exact(Exact<E>),
+}
+
+/// The identifier for a population of at most `P` models and a bank of `B`
+/// ranks stored as `K` (the paper's strategy), or `E` candidates over all
+/// arms (the exact one).
+#[derive(Clone, Debug)]
+pub struct Identifier<S, const P: usize, const B: usize, const E: usize, K = u64> {
     robot: Robot,
     world: World,
     space: S,
     params: Params,
     truth: Option<Model>,
     population: Population<P>,
-    bank: ModelBank<B>,
-    /// The exact strategy's scores; `None` runs the paper's strategy.
-    exact: Option<Exact<E>>,
+    search: Search<B, E, K>,
     rng: Xoshiro256PlusPlus,
     scratch: PosedRobot,
     q0: JointVector,
@@ -225,7 +246,9 @@ pub struct Identifier<S, const P: usize, const B: usize, const E: usize> {
     evolution: EvolutionStats,
 }
 
-impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S, P, B, E> {
+impl<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>
+    Identifier<S, P, B, E, K>
+{
     /// A new run from the start configuration `start`. `truth` is the hidden
     /// true model, known only in simulation.
     pub fn new(
@@ -237,7 +260,36 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
         seed: u64,
         truth: Option<Model>,
     ) -> Result<Self, Error> {
+        let mut built = Self::unseeded(robot, world, space, params, start, seed, truth);
+        if let Ok(identifier) = &mut built {
+            identifier.seed();
+        }
+        built
+    }
+
+    /// [`Identifier::new`] without the first population drawn or the exact
+    /// scores set up: that happens in place, at the first
+    /// [`Identifier::next_action`], with the same result. For a caller that
+    /// builds the identifier where it keeps it (a static on a
+    /// microcontroller): nothing large is built on the stack before. Out
+    /// of line, like the selections: its frame is not added to its
+    /// caller's.
+    #[inline(never)]
+    pub fn unseeded(
+        robot: Robot,
+        world: World,
+        space: S,
+        params: Params,
+        start: JointVector,
+        seed: u64,
+        truth: Option<Model>,
+    ) -> Result<Self, Error> {
         params.check_capacity(P, B, space.size())?;
+        if !ModelBank::<B, K>::holds_ranks_of(space.size()) {
+            return Err(Error::RanksTooWide {
+                models: space.size(),
+            });
+        }
         params.check()?;
         if truth.is_some_and(|t| space.rank(&t).is_none()) {
             return Err(Error::TruthNotInSpace);
@@ -248,23 +300,18 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
         if !robot.within_limits(&start) {
             return Err(Error::StartOutsideLimits);
         }
-        let exact = match params.strategy {
-            Strategy::Exact => Exact::new(&space, &robot, params.exact),
-            Strategy::Paper => None,
-        };
-        let mut identifier = Identifier {
+        Ok(Identifier {
             robot,
             world,
             space,
             params,
             truth,
             population: Population::new(),
-            bank: ModelBank::new(),
-            exact,
+            search: Search::Unseeded,
             rng: Xoshiro256PlusPlus::seed_from_u64(seed),
             scratch: PosedRobot::default(),
             q0: start,
-            state: State::Ready,
+            state: State::Unseeded,
             iteration: 1,
             test_in_iteration: 0,
             tests: 0,
@@ -275,46 +322,46 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
             leader: None,
             last_fittest: None,
             evolution: EvolutionStats::default(),
-        };
-        if identifier.exact.is_none() {
-            identifier.seed_population();
-        }
-        Ok(identifier)
+        })
     }
 
-    /// μ + λ distinct random models (the space holds at least that many).
-    fn seed_population(&mut self) {
-        let attempts = (self.params.population)
-            .saturating_mul(self.params.evolution.max_redraws.max(1) as usize);
-        for _ in 0..attempts.max(self.params.population) {
-            if self.population.len() == self.params.population {
-                break;
-            }
-            let model = self.space.random(&mut self.rng);
-            if let Some(rank) = self.space.rank(&model)
-                && let Ok(true) = self.bank.insert(rank)
+    /// Sets up the exact scores (the paper's strategy when the space is not
+    /// a product over arms or too large for them), or draws the first
+    /// population, in place.
+    fn seed(&mut self) {
+        if !matches!(self.state, State::Unseeded) {
+            return;
+        }
+        self.state = State::Ready;
+        if self.params.strategy == Strategy::Exact {
+            self.search = Search::Exact(Exact::empty(self.params.exact));
+            if let Search::Exact(exact) = &mut self.search
+                && exact.init(&self.space, &self.robot)
             {
-                self.population.push(model, rank);
+                return;
             }
         }
-        // Nearly exhausted tiny spaces: fill by rank order.
-        let mut rank = 0;
-        while self.population.len() < self.params.population && rank < self.space.size() {
-            if let (Some(model), Ok(true)) = (self.space.unrank(rank), self.bank.insert(rank)) {
-                self.population.push(model, rank);
-            }
-            rank += 1;
+        self.search = Search::Paper(ModelBank::new());
+        if let Search::Paper(bank) = &mut self.search {
+            seed_population(
+                &self.space,
+                &self.params,
+                &mut self.population,
+                bank,
+                &mut self.rng,
+            );
         }
     }
 
     /// The next thing to do. Computing a new test runs Algorithm 1 (the
     /// expensive part); asking again before `observe` returns the same move.
     pub fn next_action(&mut self) -> Action {
+        self.seed();
         match &self.state {
             State::Finished(reason) => Action::Finished(self.outcome_with(*reason)),
             State::Moving(pending) => Action::MoveTo(pending.target()),
-            State::Ready => {
-                if let Some(exact) = &mut self.exact {
+            State::Unseeded | State::Ready => {
+                if let Search::Exact(exact) = &mut self.search {
                     let test = exact.select(
                         &self.space,
                         &self.robot,
@@ -356,11 +403,11 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
         if reading.len() != self.robot.module_count() || !reading.is_finite() {
             return Err(Error::BadReading);
         }
-        match (pending, &mut self.exact) {
+        match (pending, &mut self.search) {
             (Pending::Evolution(selection), _) => {
                 self.population.record(collided, &selection.predicted)
             }
-            (Pending::Exact(test), Some(exact)) => exact.observe(
+            (Pending::Exact(test), Search::Exact(exact)) => exact.observe(
                 &self.space,
                 &self.robot,
                 &self.world,
@@ -368,14 +415,14 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
                 test,
                 collided,
             ),
-            (Pending::Exact(_), None) => {}
+            (Pending::Exact(_), Search::Paper(_) | Search::Unseeded) => {}
         }
         self.q0 = self.robot.clamp(reading);
         self.tests = self.tests.saturating_add(1);
         self.collisions = self.collisions.saturating_add(u32::from(collided));
         self.test_in_iteration += 1;
         self.state = State::Ready;
-        if self.exact.is_some() {
+        if matches!(self.search, Search::Exact(_)) {
             return Ok(self.after_exact_test());
         }
         if self.test_in_iteration < self.params.tests_per_iteration {
@@ -387,7 +434,9 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
     /// The exact strategy after each test: the confident rule, then the end
     /// of an iteration.
     fn after_exact_test(&mut self) -> Option<IterationEnd> {
-        let exact = self.exact.as_ref()?;
+        let Search::Exact(exact) = &self.search else {
+            return None;
+        };
         let best = exact.best(&self.space)?;
         if self.confident.is_none() && exact.confident() {
             self.confident = Some((self.iteration, best));
@@ -456,10 +505,13 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
         }
         let parents =
             self.params.population / self.params.evolution.children_per_parent.saturating_add(1);
+        let Search::Paper(bank) = &mut self.search else {
+            return Some(end);
+        };
         evolve(
             &self.space,
             &mut self.population,
-            &mut self.bank,
+            bank,
             parents,
             &self.params.evolution,
             &mut self.rng,
@@ -505,7 +557,7 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
     fn outcome_with(&self, reason: StopReason) -> Outcome {
         let fittest = self
             .last_fittest
-            .or_else(|| self.exact.as_ref().and_then(|e| e.best(&self.space)))
+            .or_else(|| self.exact().and_then(|e| e.best(&self.space)))
             .or_else(|| {
                 self.population
                     .fittest()
@@ -514,18 +566,20 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
             .unwrap_or_else(|| Model::nominal(&self.robot));
         Outcome {
             reason,
-            strategy: match self.exact {
-                Some(_) => Strategy::Exact,
-                None => Strategy::Paper,
+            strategy: match self.search {
+                Search::Exact(_) => Strategy::Exact,
+                Search::Paper(_) => Strategy::Paper,
+                Search::Unseeded => self.params.strategy,
             },
             fittest,
             iterations: self.iteration,
             tests: self.tests,
             collisions: self.collisions,
-            models_examined: self
-                .exact
-                .as_ref()
-                .map_or(self.bank.len(), Exact::candidates),
+            models_examined: match &self.search {
+                Search::Paper(bank) => bank.len(),
+                Search::Exact(exact) => exact.candidates(),
+                Search::Unseeded => 0,
+            },
             truth_found_at: self.truth_found_at,
             confident: self.confident,
             confident_tests: self.confident_tests,
@@ -560,7 +614,10 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
 
     /// The exact strategy's scores, when it runs.
     pub fn exact(&self) -> Option<&Exact<E>> {
-        self.exact.as_ref()
+        match &self.search {
+            Search::Exact(exact) => Some(exact),
+            Search::Paper(_) | Search::Unseeded => None,
+        }
     }
 
     pub fn robot(&self) -> &Robot {
@@ -577,6 +634,39 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize> Identifier<S
 
     pub fn params(&self) -> &Params {
         &self.params
+    }
+}
+
+/// μ + λ distinct random models (the space holds at least that many),
+/// each entered in the bank.
+fn seed_population<S: ModelSpace, const P: usize, const B: usize, K: BankKey>(
+    space: &S,
+    params: &Params,
+    population: &mut Population<P>,
+    bank: &mut ModelBank<B, K>,
+    rng: &mut Xoshiro256PlusPlus,
+) {
+    let attempts = params
+        .population
+        .saturating_mul(params.evolution.max_redraws.max(1) as usize);
+    for _ in 0..attempts.max(params.population) {
+        if population.len() == params.population {
+            break;
+        }
+        let model = space.random(rng);
+        if let Some(rank) = space.rank(&model)
+            && let Ok(true) = bank.insert(rank)
+        {
+            population.push(model, rank);
+        }
+    }
+    // Nearly exhausted tiny spaces: fill by rank order.
+    let mut rank = 0;
+    while population.len() < params.population && rank < space.size() {
+        if let (Some(model), Ok(true)) = (space.unrank(rank), bank.insert(rank)) {
+            population.push(model, rank);
+        }
+        rank += 1;
     }
 }
 

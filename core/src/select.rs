@@ -12,9 +12,10 @@
 //! that share arms.
 //!
 //! Stack: [`select_test`] keeps its [`Predictor`] (21 KB for μ+λ = 90, see
-//! [`POOL_CAPSULES`]) and two sets of check points (13.6 KB each, for
-//! [`MAX_SAMPLES`] × [`MAX_PATH_CHECKS`] points) on the stack: 49 KB for the
-//! Baxter problem, besides the identifier itself.
+//! [`POOL_CAPSULES`]), the best proposal so far and the one being judged
+//! (0.6 KB each) and the joint motions of one checked point (0.2 KB) on the
+//! stack, besides the identifier itself: the points of a path are posed as
+//! they are checked, not held.
 
 use crate::evolve::Population;
 use crate::kinematics::{JointMotions, JointVector, PosedRobot, Robot};
@@ -92,34 +93,39 @@ impl Proposal {
     }
 }
 
-/// The joint motions of every checked point of every sample of a proposal,
-/// computed once and shared by all models. The samples differ in every
-/// joint (each draws its own sensor error), so nothing else carries over
-/// from one sample to the next.
-struct CheckPoints {
-    motions: heapless::Vec<JointMotions, { MAX_SAMPLES * MAX_PATH_CHECKS }>,
+/// The checked points of every sample path of a proposal, posed once per
+/// prediction and shared by all models. The samples differ in every joint
+/// (each draws its own sensor error), so nothing carries over from one
+/// sample to the next; one point's joint motions are held at a time.
+struct CheckPoints<'p> {
+    robot: &'p Robot,
+    q0: &'p JointVector,
+    proposal: &'p Proposal,
     per_sample: usize,
 }
 
-impl CheckPoints {
-    fn new(robot: &Robot, q0: &JointVector, proposal: &Proposal, path_checks: usize) -> Self {
-        let per_sample = path_checks.clamp(1, MAX_PATH_CHECKS);
-        let mut motions = heapless::Vec::new();
-        for sample in &proposal.samples {
-            // End point first: it is the likeliest to touch.
-            for k in (1..=per_sample).rev() {
-                let point = q0.lerp(sample, k as f32 / per_sample as f32);
-                // At most MAX_SAMPLES samples of at most MAX_PATH_CHECKS
-                // points each: never refused.
-                if motions.push(JointMotions::new(robot, &point)).is_err() {
-                    break;
-                }
-            }
-        }
+impl<'p> CheckPoints<'p> {
+    fn new(
+        robot: &'p Robot,
+        q0: &'p JointVector,
+        proposal: &'p Proposal,
+        path_checks: usize,
+    ) -> Self {
         CheckPoints {
-            motions,
-            per_sample,
+            robot,
+            q0,
+            proposal,
+            per_sample: path_checks.clamp(1, MAX_PATH_CHECKS),
         }
+    }
+
+    /// The checked points of one sample's path, end point first: it is the
+    /// likeliest to touch.
+    fn path<'s>(&'s self, sample: &'s JointVector) -> impl Iterator<Item = JointMotions> + 's {
+        (1..=self.per_sample).rev().map(move |k| {
+            let point = self.q0.lerp(sample, k as f32 / self.per_sample as f32);
+            JointMotions::new(self.robot, &point)
+        })
     }
 
     /// `c_m` of each of the predictor's members, into `out`: the fraction
@@ -133,12 +139,12 @@ impl CheckPoints {
     ) {
         let members = predictor.members().len();
         let mut hits = [0u8; P];
-        for path in self.motions.chunks(self.per_sample) {
+        for sample in &self.proposal.samples {
             let mut undecided = [false; P];
             let undecided = undecided.get_mut(..members).unwrap_or_default();
             undecided.fill(true);
-            for motions in path {
-                predictor.find_contacts(motions, undecided, scratch);
+            for motions in self.path(sample) {
+                predictor.find_contacts(&motions, undecided, scratch);
                 if !undecided.contains(&true) {
                     break;
                 }
@@ -147,7 +153,7 @@ impl CheckPoints {
                 *hit += u8::from(!free);
             }
         }
-        let samples = self.motions.len() / self.per_sample;
+        let samples = self.proposal.samples.len();
         for (value, &hit) in out.iter_mut().zip(hits.iter()) {
             *value = f32::from(hit) / samples.max(1) as f32;
         }
@@ -165,7 +171,9 @@ fn variance(values: impl Iterator<Item = f32> + Clone) -> f32 {
     values.map(|v| (v - mean) * (v - mean)).sum::<f32>() / n as f32
 }
 
-/// Algorithm 1 over `population` from the configuration `q0`.
+/// Algorithm 1 over `population` from the configuration `q0`. Never
+/// inlined: its stack is not added to its callers' (see the module doc).
+#[inline(never)]
 pub fn select_test<const P: usize>(
     robot: &Robot,
     world: &World,
@@ -181,7 +189,7 @@ pub fn select_test<const P: usize>(
     let judges = judges.get(..judge_count).unwrap_or_default();
 
     let mut predicted: heapless::Vec<f32, P> = models.iter().map(|_| f32::NAN).collect();
-    let mut best: Option<(Proposal, CheckPoints, f32)> = None;
+    let mut best: Option<(Proposal, f32)> = None;
     let mut judged = [0.0f32; P];
     let mut predictor: Predictor<'_, P, POOL_CAPSULES> = Predictor::new(robot, world, models);
     predictor.plan(judges);
@@ -190,16 +198,16 @@ pub fn select_test<const P: usize>(
         let points = CheckPoints::new(robot, q0, &proposal, params.path_checks);
         points.predict(&mut predictor, scratch, &mut judged);
         let spread = variance(judged.iter().take(judge_count).copied());
-        if best.as_ref().is_none_or(|(_, _, v)| spread > *v) {
+        if best.as_ref().is_none_or(|(_, v)| spread > *v) {
             for (&slot, &value) in judges.iter().zip(judged.iter()) {
                 if let Some(p) = predicted.get_mut(usize::from(slot)) {
                     *p = value;
                 }
             }
-            best = Some((proposal, points, spread));
+            best = Some((proposal, spread));
         }
     }
-    let Some((proposal, points, spread)) = best else {
+    let Some((proposal, spread)) = best else {
         return Selection {
             target: *q0,
             predicted,
@@ -212,6 +220,7 @@ pub fn select_test<const P: usize>(
         .collect();
     predictor.plan(&others);
     let mut values = [0.0f32; P];
+    let points = CheckPoints::new(robot, q0, &proposal, params.path_checks);
     points.predict(&mut predictor, scratch, &mut values);
     for (&slot, &value) in others.iter().zip(values.iter()) {
         if let Some(p) = predicted.get_mut(usize::from(slot)) {

@@ -74,6 +74,13 @@ struct Run {
 }
 
 fn run(params: Params, seed: u64, truth: Model, give_truth: bool) -> Run {
+    run_built(params, seed, truth, give_truth, Small::new)
+}
+
+type Constructor =
+    fn(Robot, World, OrderSpace, Params, JointVector, u64, Option<Model>) -> Result<Small, Error>;
+
+fn run_built(params: Params, seed: u64, truth: Model, give_truth: bool, build: Constructor) -> Run {
     let (robot, world, space, start) = problem();
     let mut plant = Plant::new(
         robot.clone(),
@@ -85,7 +92,7 @@ fn run(params: Params, seed: u64, truth: Model, give_truth: bool) -> Run {
         seed,
     )
     .unwrap();
-    let mut identifier = Small::new(
+    let mut identifier = build(
         robot,
         world,
         space,
@@ -147,6 +154,28 @@ fn assert_iteration_ends(run: &Run, params: &Params) {
         run.outcome.iterations * params.tests_per_iteration
     );
     assert_eq!(run.outcome.fittest, run.ends.last().unwrap().1.fittest);
+}
+
+#[test]
+fn an_unseeded_identifier_runs_as_a_seeded_one() {
+    for strategy in [Strategy::Paper, Strategy::Exact] {
+        let mut params = params();
+        params.strategy = strategy;
+        params.stop_rule = StopRule::Confident;
+        let truth = truth(3);
+        let (robot, world, space, start) = problem();
+        let unseeded = Small::unseeded(robot, world, space, params, start, 5, None).unwrap();
+        assert_eq!(
+            unseeded.population().len(),
+            0,
+            "{strategy:?}: nothing drawn yet"
+        );
+        assert_eq!(
+            run_built(params, 5, truth, false, Small::unseeded),
+            run(params, 5, truth, false),
+            "{strategy:?}"
+        );
+    }
 }
 
 #[test]

@@ -411,43 +411,45 @@ fn naive_select_test<const N: usize>(
     rng: &mut dyn Rng,
     scratch: &mut PosedRobot,
 ) -> Selection<N> {
-    let predict = |points: &CheckPoints, model: &Model, scratch: &mut PosedRobot| {
-        let samples = points.motions.len() / points.per_sample;
-        let hits = points
-            .motions
-            .chunks(points.per_sample)
-            .filter(|path| {
-                path.iter()
-                    .any(|m| crate::collision::model_collides(robot, world, model, m, scratch))
+    let checks = params.path_checks.clamp(1, MAX_PATH_CHECKS);
+    let predict = |proposal: &Proposal, model: &Model, scratch: &mut PosedRobot| {
+        let hits = proposal
+            .samples
+            .iter()
+            .filter(|sample| {
+                (1..=checks).rev().any(|k| {
+                    let point = q0.lerp(sample, k as f32 / checks as f32);
+                    let motions = JointMotions::new(robot, &point);
+                    crate::collision::model_collides(robot, world, model, &motions, scratch)
+                })
             })
             .count();
-        hits as f32 / samples.max(1) as f32
+        hits as f32 / proposal.samples.len().max(1) as f32
     };
     let models = population.models();
     let mut judges = [0u16; N];
     let judge_count = population.fittest_k(params.judges.max(1), &mut judges);
     let judges = &judges[..judge_count];
     let mut predicted: heapless::Vec<f32, N> = models.iter().map(|_| f32::NAN).collect();
-    let mut best: Option<(Proposal, CheckPoints, f32)> = None;
+    let mut best: Option<(Proposal, f32)> = None;
     let mut judged = [0.0f32; N];
     for _ in 0..params.proposals.max(1) {
         let proposal = Proposal::draw(robot, q0, params, rng);
-        let points = CheckPoints::new(robot, q0, &proposal, params.path_checks);
         for (&slot, out) in judges.iter().zip(judged.iter_mut()) {
-            *out = predict(&points, &models[usize::from(slot)], scratch);
+            *out = predict(&proposal, &models[usize::from(slot)], scratch);
         }
         let spread = variance(judged.iter().take(judge_count).copied());
-        if best.as_ref().is_none_or(|(_, _, v)| spread > *v) {
+        if best.as_ref().is_none_or(|(_, v)| spread > *v) {
             for (&slot, &value) in judges.iter().zip(judged.iter()) {
                 predicted[usize::from(slot)] = value;
             }
-            best = Some((proposal, points, spread));
+            best = Some((proposal, spread));
         }
     }
-    let (proposal, points, spread) = best.unwrap();
+    let (proposal, spread) = best.unwrap();
     for (slot, (model, out)) in models.iter().zip(predicted.iter_mut()).enumerate() {
         if !judges.contains(&(slot as u16)) {
-            *out = predict(&points, model, scratch);
+            *out = predict(&proposal, model, scratch);
         }
     }
     Selection {
@@ -541,13 +543,13 @@ fn select_test_is_the_reference_algorithm_to_the_bit() {
 #[test]
 fn the_selection_of_the_baxter_problem_takes_a_few_tens_of_kb_of_stack() {
     let predictor = size_of::<Predictor<'static, 90, POOL_CAPSULES>>();
-    let points = size_of::<CheckPoints>();
+    let point = size_of::<JointMotions>();
     let proposals = size_of::<Proposal>();
-    let total = predictor + 2 * (points + proposals);
+    let total = predictor + 2 * proposals + point;
     std::println!(
-        "select_test for P = 90: predictor {predictor} bytes (pool {}), check points {points} \
-         and proposal {proposals} bytes twice: {total} bytes",
+        "select_test for P = 90: predictor {predictor} bytes (pool {}), proposal \
+         {proposals} bytes twice, one point's motions {point} bytes: {total} bytes",
         size_of::<heapless::Vec<crate::kinematics::PosedCapsule, POOL_CAPSULES>>(),
     );
-    assert!(predictor < 22 * 1024 && total < 50 * 1024, "{total} bytes");
+    assert!(predictor < 22 * 1024 && total < 24 * 1024, "{total} bytes");
 }

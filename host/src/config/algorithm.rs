@@ -11,6 +11,7 @@ pub(super) fn parameter_key(error: &Error) -> &'static str {
             "algorithm.population"
         }
         Error::BankTooSmall { .. } => "algorithm.max_iterations",
+        Error::RanksTooWide { .. } => "problem.space",
         Error::Parameter(parameter) => match parameter {
             Parameter::Population => "algorithm.population",
             Parameter::ChildrenPerParent => "algorithm.children_per_parent",
