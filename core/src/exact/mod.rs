@@ -623,7 +623,13 @@ impl<const E: usize> Exact<E> {
             self.likeliest(arm, self.params.sample, rng, &mut sample);
             slices.clear();
             for &(index, _) in &sample {
-                let _ = slices.push(Self::slice(space, robot, factor, arm, index));
+                // `sample` and `slices` hold MAX_SAMPLE each: never refused.
+                if slices
+                    .push(Self::slice(space, robot, factor, arm, index))
+                    .is_err()
+                {
+                    break;
+                }
             }
             let mut still = None;
             self.still_reach(space, robot, &screened, arm, q0, rng, &mut still);
@@ -745,9 +751,14 @@ impl<const E: usize> Exact<E> {
                     .scores
                     .get(factor.offset + next)
                     .is_some_and(|&s| s != DROPPED);
-                if live {
-                    let _ = chunk.push(next);
-                    let _ = slices.push(Self::slice(space, robot, &factor, arm, next));
+                // `chunk` is not full and `slices` is as long: never refused.
+                if live
+                    && (chunk.push(next).is_err()
+                        || slices
+                            .push(Self::slice(space, robot, &factor, arm, next))
+                            .is_err())
+                {
+                    break;
                 }
                 next += 1;
             }
