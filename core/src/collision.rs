@@ -9,7 +9,9 @@
 //! [`capsules_touch`], sharing the work between models.
 
 use crate::capacity::MAX_OBSTACLES;
-use crate::geometry::query::{capsule_capsule_exact, capsule_cuboid_exact};
+use crate::geometry::query::{
+    capsule_capsule_exact, capsule_cuboid_exact, segment_segment_distance_squared,
+};
 use crate::geometry::{Real, Sphere, Vector};
 use crate::kinematics::{JointMotions, Model, PosedCapsule, PosedRobot, Robot, pose_robot};
 use crate::world::{Shape, World};
@@ -191,6 +193,19 @@ impl Screen {
 #[inline]
 pub fn capsules_touch(a: &PosedCapsule, b: &PosedCapsule) -> bool {
     a.bound.overlaps(&b.bound) && capsule_capsule_exact(&a.capsule, &b.capsule)
+}
+
+/// Whether two link capsules touch with `extra` added to the sum of their
+/// radii (never below zero): [`capsules_touch`] with a different margin.
+#[inline]
+pub fn capsules_touch_within(a: &PosedCapsule, b: &PosedCapsule, extra: Real) -> bool {
+    let bound = a.bound.radius + b.bound.radius + extra;
+    if bound < 0.0 || nalgebra::distance_squared(&a.bound.center, &b.bound.center) > bound * bound {
+        return false;
+    }
+    let reach = (a.capsule.radius + b.capsule.radius + extra).max(0.0);
+    segment_segment_distance_squared(&a.capsule.a, &a.capsule.b, &b.capsule.a, &b.capsule.b)
+        <= reach * reach
 }
 
 /// Poses `model` at `motions` into `scratch` and checks it.

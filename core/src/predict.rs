@@ -35,7 +35,7 @@
 //! samples ([`crate::select`]).
 
 use crate::capacity::{MAX_ARMS, MAX_CAPSULES, MAX_MODULES};
-use crate::collision::{ScreenedWorld, capsules_touch, model_collides};
+use crate::collision::{ScreenedWorld, capsules_touch, capsules_touch_within, model_collides};
 use crate::geometry::{Pose, Real, Vector};
 use crate::kinematics::{Arm, JointMotions, Model, PosedCapsule, PosedRobot, Robot, Slot};
 use crate::world::World;
@@ -134,6 +134,14 @@ pub(crate) struct ArmStack {
     valid: usize,
     /// The position at which the posed prefix touched something.
     touched: Option<usize>,
+    /// How the margin of the robot's capsules is graded along the arm.
+    graded: Option<GradedMargin>,
+    /// `levers[p]`: how far joint `p` is from the arm's first joint at
+    /// most (the link offsets before it); with `graded` only.
+    levers: [f32; MAX_MODULES + 1],
+    /// `variances[p]`: the sum of the squared errors of the joints before
+    /// position `p`; with `graded` only.
+    variances: [f32; MAX_MODULES + 1],
 }
 
 impl ArmStack {
@@ -144,7 +152,17 @@ impl ArmStack {
             capsules: heapless::Vec::new(),
             valid: 0,
             touched: None,
+            graded: None,
+            levers: [0.0; MAX_MODULES + 1],
+            variances: [0.0; MAX_MODULES + 1],
         }
+    }
+
+    /// Tests the links of one arm with a margin graded by the joints their
+    /// pose depends on; see [`GradedMargin`].
+    pub(crate) fn with_graded_margin(mut self, graded: GradedMargin) -> Self {
+        self.graded = Some(graded);
+        self
     }
 
     pub(crate) fn reset(&mut self, mount: Pose) {
@@ -191,7 +209,28 @@ impl ArmStack {
                     .arms()
                     .get(usize::from(arm))
                     .map_or(0, |a| a.positions().start);
-                frame *= motions.motion(robot.joint_index(first + position, slot), slot.axis);
+                let joint = robot.joint_index(first + position, slot);
+                frame *= motions.motion(joint, slot.axis);
+                // How far the link reaches from its joint (graded margins only).
+                let mut extent = 0.0;
+                if let Some(graded) = &self.graded {
+                    extent = module
+                        .link
+                        .capsules
+                        .iter()
+                        .map(|c| c.a.coords.norm().max(c.b.coords.norm()) + c.radius)
+                        .fold(0.0f32, f32::max);
+                    let accuracy = robot.module(joint).map_or(0.0, |m| m.joint.accuracy);
+                    let step = graded.half_steps.get(joint).copied().unwrap_or(0.0);
+                    let lever = self.levers.get(position).copied().unwrap_or(0.0);
+                    let variance = self.variances.get(position).copied().unwrap_or(0.0);
+                    if let Some(next) = self.levers.get_mut(position + 1) {
+                        *next = lever + module.link.to_next.translation.vector.norm();
+                    }
+                    if let Some(next) = self.variances.get_mut(position + 1) {
+                        *next = variance + accuracy * accuracy + step * step;
+                    }
+                }
                 // Positions more than `skip` back: the pairs `collides` tests.
                 let far = if position > skip {
                     self.start(position - skip)
@@ -207,7 +246,21 @@ impl ArmStack {
                         position: position as u8,
                     };
                     let earlier = self.capsules.get(..far).unwrap_or_default();
-                    if world.touches(&posed) || earlier.iter().any(|a| capsules_touch(a, &posed)) {
+                    let against_world = match &self.graded {
+                        Some(graded) => {
+                            with_radius_change(&posed, graded.world_change(self, position, extent))
+                        }
+                        None => posed,
+                    };
+                    let touches_earlier = |a: &PosedCapsule| match &self.graded {
+                        Some(graded) => {
+                            let earlier = usize::from(a.position);
+                            let extra = graded.pair_change(self, earlier, position, extent);
+                            capsules_touch_within(a, &posed, extra)
+                        }
+                        None => capsules_touch(a, &posed),
+                    };
+                    if world.touches(&against_world) || earlier.iter().any(touches_earlier) {
                         self.touched = Some(position);
                         self.capsules.truncate(self.start(position));
                         self.valid = position;
@@ -231,6 +284,63 @@ impl ArmStack {
         }
         false
     }
+}
+
+/// How a prediction's margin is graded along an arm. The robot's capsules
+/// were grown by `margin` (shrunk for a negative one), which is meant for
+/// the link farthest out; a link's pose error grows with the joints it
+/// depends on and with its distance from them. Each joint's error is the
+/// root sum of squares of its accuracy and of half its step between two
+/// checked points of the path (`half_steps`, by joint index). The link at
+/// position `p` meets the world with `0.5 · lever · error` (lever: from the
+/// arm's first joint to the link's farthest point; error: of joints
+/// `0..=p`), and two links `i < j` of the arm meet each other with
+/// `lever · error` (from joint `i + 1` to link `j`; joints `i + 1..=j`):
+/// each at most what their grown capsules give.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct GradedMargin {
+    pub(crate) margin: f32,
+    pub(crate) half_steps: [f32; MAX_MODULES],
+}
+
+impl GradedMargin {
+    fn sign(&self) -> f32 {
+        if self.margin < 0.0 { -1.0 } else { 1.0 }
+    }
+
+    /// What to add to the radius of the capsule of position `position`,
+    /// whose farthest point is `extent` from its joint, against the world.
+    fn world_change(&self, stack: &ArmStack, position: usize, extent: f32) -> f32 {
+        let lever = stack.levers.get(position).copied().unwrap_or(0.0) + extent;
+        let variance = stack.variances.get(position + 1).copied().unwrap_or(0.0);
+        let own = 0.5 * lever * libm::sqrtf(variance.max(0.0));
+        let whole = libm::fabsf(self.margin);
+        (own.min(whole) - whole) * self.sign()
+    }
+
+    /// What to add to the sum of the radii of capsules of positions
+    /// `earlier` and `later` (`extent` as above, of the later).
+    fn pair_change(&self, stack: &ArmStack, earlier: usize, later: usize, extent: f32) -> f32 {
+        let from = earlier + 1;
+        let lever = stack.levers.get(later).copied().unwrap_or(0.0)
+            - stack.levers.get(from).copied().unwrap_or(0.0)
+            + extent;
+        let variance = stack.variances.get(later + 1).copied().unwrap_or(0.0)
+            - stack.variances.get(from).copied().unwrap_or(0.0);
+        let between = lever.max(0.0) * libm::sqrtf(variance.max(0.0));
+        let whole = 2.0 * libm::fabsf(self.margin);
+        (between.min(whole) - whole) * self.sign()
+    }
+}
+
+/// `capsule` with `change` added to its radius (never below zero) and to
+/// its bounding sphere's.
+fn with_radius_change(capsule: &PosedCapsule, change: Real) -> PosedCapsule {
+    let mut changed = *capsule;
+    let radius = (capsule.capsule.radius + change).max(0.0);
+    changed.bound.radius += radius - capsule.capsule.radius;
+    changed.capsule.radius = radius;
+    changed
 }
 
 /// What posing one distinct slice found.

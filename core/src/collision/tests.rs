@@ -317,3 +317,37 @@ fn the_box_screen_answers_as_the_plain_tests() {
         "premise: {touching} touching, {near} near, {screened} of {bound_passed} screened"
     );
 }
+
+fn posed_capsule(a: [f32; 3], b: [f32; 3], radius: f32) -> PosedCapsule {
+    let capsule = Capsule {
+        a: Point::new(a[0], a[1], a[2]),
+        b: Point::new(b[0], b[1], b[2]),
+        radius,
+    };
+    PosedCapsule {
+        bound: capsule.bounding_sphere(),
+        capsule,
+        arm: 0,
+        position: 0,
+    }
+}
+
+#[test]
+fn a_margin_moves_the_distance_at_which_capsules_touch() {
+    // Parallel segments 0.10 apart, radii 0.03 each: a gap of 0.04.
+    let a = posed_capsule([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.03);
+    let b = posed_capsule([0.0, 0.10, 0.0], [1.0, 0.10, 0.0], 0.03);
+    assert!(!capsules_touch(&a, &b));
+    assert!(
+        !capsules_touch_within(&a, &b, 0.0),
+        "no margin: as capsules_touch"
+    );
+    assert!(!capsules_touch_within(&a, &b, 0.039));
+    assert!(capsules_touch_within(&a, &b, 0.041));
+    // A negative margin takes the radii away, never below zero.
+    let c = posed_capsule([0.0, 0.05, 0.0], [1.0, 0.05, 0.0], 0.03);
+    assert!(capsules_touch(&a, &c));
+    assert!(capsules_touch_within(&a, &c, -0.009));
+    assert!(!capsules_touch_within(&a, &c, -0.011));
+    assert!(!capsules_touch_within(&a, &c, -1.0));
+}

@@ -25,14 +25,24 @@
 //! about them, discounted by the weight of uncertain candidates, is made.
 //! Paths are checked at points no more than `check_spacing` apart in every
 //! joint. A verdict counts only when it holds with every capsule grown and
-//! shrunk by the arm's contact margin: half its reach times the larger of
-//! the encoders' combined accuracy and half the check spacing (1.7 cm on
-//! Baxter). Between the two, a candidate is uncertain: a test the truth
-//! would only graze never counts against it. When few candidates are
-//! left, half the proposals aim at configurations where they disagree;
-//! when no motion is informative, the arm makes the one that most
-//! candidates predict free of everything, so that it gets somewhere new;
-//! after `patience` tests in a row with no informative motion, the
+//! shrunk by a contact margin; between the two, a candidate is uncertain:
+//! a test the truth would only graze never counts against it. The margin
+//! is graded along the arm (`GradedMargin` in `predict`): a link
+//! meets the world with half its distance from the arm's first joint
+//! times the error of the joints before it, and two links of the arm meet
+//! each other with the error of the joints between them over the lever
+//! between them (each joint's error: its accuracy and half its step
+//! between checked points), never more than the arm's contact margin: half
+//! its reach times the larger of the encoders' combined accuracy and half
+//! the check spacing (1.7 cm on Baxter). A link pair that stays within the
+//! whole margin of each other would leave its candidates uncertain for
+//! every motion. Each motion's gain is discounted by the share of
+//! candidates it leaves within a margin of something at its end, from
+//! where no motion could test them. When few candidates are left, half
+//! the proposals aim at configurations where they disagree; when no
+//! motion is informative, the arm makes the one that most candidates
+//! predict free of contact and clear at its end, so that it gets somewhere
+//! new; after `patience` tests in a row with no informative motion, the
 //! candidates left are [`Exact::stuck`]: indistinguishable by contact.
 //!
 //! Memory: one byte per candidate of every arm (`E` in all: 10,080 for
@@ -49,7 +59,7 @@ use crate::capacity::{MAX_ARMS, MAX_MODULES};
 use crate::collision::ScreenedWorld;
 use crate::collision::capsules_touch;
 use crate::kinematics::{Arm, JointMotions, JointVector, Model, PosedCapsule, Robot, Slot};
-use crate::predict::{ArmStack, Reach};
+use crate::predict::{ArmStack, GradedMargin, Reach};
 use crate::random::{below, uniform};
 use crate::space::ModelSpace;
 use crate::world::World;
@@ -616,6 +626,7 @@ impl<const E: usize> Exact<E> {
         let mut sample = heapless::Vec::new();
         let mut slices: heapless::Vec<Slice, MAX_SAMPLE> = heapless::Vec::new();
         let mut verdicts = [Verdict::Free; MAX_SAMPLE];
+        let mut end_verdicts = [Verdict::Free; MAX_SAMPLE];
         for (turn, &arm) in open.iter().enumerate() {
             let Some(factor) = self.factors.get(arm) else {
                 continue;
@@ -673,15 +684,6 @@ impl<const E: usize> Exact<E> {
                     }
                 }
                 let total = decided + uncertain;
-                let free = decided - touch;
-                if free > escape.as_ref().map_or(0.0, |e| e.0) * total {
-                    let test = ExactTest {
-                        target,
-                        arm: arm as u8,
-                        gain: 0.0,
-                    };
-                    escape = Some((free / total, test, turn));
-                }
                 let gain = if decided > 0.0 {
                     let p = touch / decided;
                     let observed = p * (1.0 - epsilon) + (1.0 - p) * epsilon;
@@ -689,6 +691,43 @@ impl<const E: usize> Exact<E> {
                 } else {
                     0.0
                 };
+                // Where the motion leaves the arm: a candidate whose links end
+                // within the contact margin of something is uncertain for
+                // every motion from there.
+                let ends = end_verdicts.get_mut(..slices.len()).unwrap_or_default();
+                predict_path(
+                    &bounds,
+                    &screened,
+                    arm,
+                    &slices,
+                    &target,
+                    &target,
+                    1.0,
+                    still.as_ref(),
+                    ends,
+                );
+                let clear: f32 = sample
+                    .iter()
+                    .zip(ends.iter())
+                    .filter(|(_, v)| **v == Verdict::Free)
+                    .map(|(&(_, level), _)| self.weight(level))
+                    .sum();
+                let clear = if total > 0.0 { clear / total } else { 0.0 };
+                let gain = gain * (0.5 + 0.5 * clear);
+                // Until a motion is informative: the escape, ranked by the
+                // share of candidates that predict the path free of contact
+                // plus the share that predict its end clear of every margin.
+                if gain <= 0.0 && best.gain <= 0.0 && total > 0.0 {
+                    let score = (total - touch) / total + clear;
+                    if score > escape.as_ref().map_or(0.0, |e| e.0) {
+                        let test = ExactTest {
+                            target,
+                            arm: arm as u8,
+                            gain: 0.0,
+                        };
+                        escape = Some((score, test, turn));
+                    }
+                }
                 if gain > best.gain {
                     best = ExactTest {
                         target,
@@ -899,6 +938,7 @@ fn propose(
 struct Bounds {
     grown: Robot,
     shrunk: Robot,
+    margin: f32,
 }
 
 impl Bounds {
@@ -906,6 +946,7 @@ impl Bounds {
         Bounds {
             grown: robot.with_capsule_margin(margin),
             shrunk: robot.with_capsule_margin(-margin),
+            margin,
         }
     }
 }
@@ -944,7 +985,16 @@ fn predict_path(
     };
     let mut grown = [Contact::Clear; MAX_SAMPLE];
     let grown = grown.get_mut(..slices.len()).unwrap_or_default();
-    path.sweep(&bounds.grown, still, grown);
+    let mut half_steps = [0.0f32; MAX_MODULES];
+    for ((half, a), b) in half_steps
+        .iter_mut()
+        .zip(q0.as_slice())
+        .zip(target.as_slice())
+    {
+        *half = 0.5 * libm::fabsf(b - a) / points as f32;
+    }
+    let graded = |margin| GradedMargin { margin, half_steps };
+    path.sweep(&bounds.grown, graded(bounds.margin), still, grown);
     let mut shrunk = [Contact::Skip; MAX_SAMPLE];
     let shrunk = shrunk.get_mut(..slices.len()).unwrap_or_default();
     for (s, g) in shrunk.iter_mut().zip(grown.iter()) {
@@ -952,7 +1002,7 @@ fn predict_path(
             *s = Contact::Clear;
         }
     }
-    path.sweep(&bounds.shrunk, None, shrunk);
+    path.sweep(&bounds.shrunk, graded(-bounds.margin), None, shrunk);
     for ((verdict, g), s) in out.iter_mut().zip(grown.iter()).zip(shrunk.iter()) {
         *verdict = match (g, s) {
             (_, Contact::Touches) => Verdict::Touches,
@@ -986,11 +1036,17 @@ impl Path<'_, '_> {
     /// Sweeps the slices not marked `Skip` with `robot`'s capsules: a slice
     /// that touches at a point is not posed at the later ones.
     #[inline(never)]
-    fn sweep(&self, robot: &Robot, still: Option<&Still>, found: &mut [Contact]) {
+    fn sweep(
+        &self,
+        robot: &Robot,
+        graded: GradedMargin,
+        still: Option<&Still>,
+        found: &mut [Contact],
+    ) {
         let Some(mount) = robot.arms().get(self.arm).map(|a| a.mount) else {
             return;
         };
-        let mut stack = ArmStack::new();
+        let mut stack = ArmStack::new().with_graded_margin(graded);
         for k in (1..=self.points).rev() {
             let q = self.q0.lerp(self.target, k as f32 / self.points as f32);
             let motions = JointMotions::new(robot, &q);

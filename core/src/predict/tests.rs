@@ -254,3 +254,83 @@ fn apart_reaches_have_no_overlapping_bounds() {
         "premise: {apart} apart, {close} close but apart"
     );
 }
+
+/// Whether the one arm of `robot`, posed at `values` as its nominal model,
+/// touches itself, its links tested with `graded` margins when given.
+fn arm_touches(robot: &Robot, values: &[f32], graded: Option<GradedMargin>) -> bool {
+    let world = World::new(&[]).unwrap();
+    let screened = ScreenedWorld::new(&world);
+    let model = Model::nominal(robot);
+    let motions = JointMotions::new(robot, &testing::q(values));
+    let mut stack = match graded {
+        Some(graded) => ArmStack::new().with_graded_margin(graded),
+        None => ArmStack::new(),
+    };
+    stack.reset(robot.arms()[0].mount);
+    stack.advance(robot, &screened, 0, model.slots(), 0, &motions)
+}
+
+/// The smallest margin, to a tenth of a millimetre, at which `robot` at
+/// `values` touches itself grown (`grow`) or stops touching shrunk.
+fn margin_at_contact(robot: &Robot, values: &[f32], grow: bool) -> f32 {
+    let sign = if grow { 1.0 } else { -1.0 };
+    let (mut below, mut above) = (0.0f32, 0.2f32);
+    while above - below > 1e-4 {
+        let mid = 0.5 * (below + above);
+        if arm_touches(&robot.with_capsule_margin(sign * mid), values, None) == grow {
+            above = mid;
+        } else {
+            below = mid;
+        }
+    }
+    0.5 * (below + above)
+}
+
+#[test]
+fn links_few_joints_apart_meet_with_the_error_of_the_joints_between() {
+    // Links of 0.3, 0.1 and 0.3 m, joints of accuracy 0.01; folded at
+    // joint 1, link 2 comes back towards link 0 (the only pair the
+    // neighbour skip of 1 tests). Their relative pose depends on joints 1
+    // and 2: an error of 0.01·√2 over the 0.43 m from joint 1 to the far
+    // end of link 2, about 6 mm, far below twice a margin of 1.3 cm.
+    let robot = testing::straight_robot(
+        &[(Pose::identity(), &[0.3, 0.1, 0.3])],
+        0.03,
+        crate::kinematics::Axis::X,
+        0.01,
+        1,
+    );
+    let still = [0.0f32; MAX_MODULES];
+    let fold = [0.0, 2.2, 0.0];
+    assert!(!arm_touches(&robot, &fold, None), "premise: free as built");
+    let gap = 2.0 * margin_at_contact(&robot, &fold, true);
+    assert!(gap > 0.015 && gap < 0.03, "premise: a gap of {gap}");
+    let margin = 0.6 * gap;
+    let grown = robot.with_capsule_margin(margin);
+    let graded = |margin, half_steps| Some(GradedMargin { margin, half_steps });
+    assert!(
+        arm_touches(&grown, &fold, None),
+        "the whole margin: 1.2 gaps"
+    );
+    assert!(
+        !arm_touches(&grown, &fold, graded(margin, still)),
+        "graded: about 6 mm"
+    );
+    // Large steps of joints 1 and 2 between checked points bring the pair's
+    // margin back up to, at most, what the grown capsules give.
+    let mut moving = still;
+    moving[1] = 0.05;
+    moving[2] = 0.05;
+    assert!(arm_touches(&grown, &fold, graded(margin, moving)));
+    // Shrunk, a pair needs to overlap by its graded margin only.
+    let overlap = [0.0, 2.9, 0.0];
+    let depth = 2.0 * margin_at_contact(&robot, &overlap, false);
+    assert!(depth > 0.015 && depth < 0.05, "premise: a depth of {depth}");
+    let margin = 0.6 * depth;
+    let shrunk = robot.with_capsule_margin(-margin);
+    assert!(
+        !arm_touches(&shrunk, &overlap, None),
+        "the whole margin: 1.2 depths"
+    );
+    assert!(arm_touches(&shrunk, &overlap, graded(-margin, still)));
+}
