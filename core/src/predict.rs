@@ -134,6 +134,9 @@ pub(crate) struct ArmStack {
     valid: usize,
     /// The position at which the posed prefix touched something.
     touched: Option<usize>,
+    /// Added to every capsule's radius as it is posed, the radius kept at
+    /// zero or more.
+    margin: Option<Real>,
 }
 
 impl ArmStack {
@@ -144,6 +147,16 @@ impl ArmStack {
             capsules: heapless::Vec::new(),
             valid: 0,
             touched: None,
+            margin: None,
+        }
+    }
+
+    /// Poses the capsules grown by `margin` (shrunk when negative, down
+    /// to a radius of zero).
+    pub(crate) fn with_capsule_margin(margin: Real) -> Self {
+        ArmStack {
+            margin: Some(margin),
+            ..ArmStack::new()
         }
     }
 
@@ -199,7 +212,10 @@ impl ArmStack {
                     0
                 };
                 for capsule in &module.link.capsules {
-                    let capsule = capsule.transformed(&frame);
+                    let mut capsule = capsule.transformed(&frame);
+                    if let Some(margin) = self.margin {
+                        capsule.radius = (capsule.radius + margin).max(0.0);
+                    }
                     let posed = PosedCapsule {
                         bound: capsule.bounding_sphere(),
                         capsule,

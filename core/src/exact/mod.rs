@@ -36,11 +36,12 @@
 //! candidates left are [`Exact::stuck`]: indistinguishable by contact.
 //!
 //! Memory: one byte per candidate of every arm (`E` in all: 10,080 for
-//! the Baxter order problem, 2,916 for its axes) plus the still arms'
-//! likely candidates (about 11 KB: a box and a weight each, and
-//! [`STILL_CAPSULES`] posed capsules; 21.7 KB in all for Baxter's order);
-//! [`Exact::observe`] and [`Exact::select`] keep [`MAX_SAMPLE`] arm slices
-//! (about 10 KB) on the stack.
+//! the Baxter order problem, 2,916 for its axes) plus which still
+//! candidates the chosen test drew (a [`StillPick`] each, 2 KB on a 32-bit
+//! target); [`Exact::select`] and [`Exact::observe`] pose them on the stack
+//! (a [`Still`], about 11 KB: a box and a weight each, and
+//! [`STILL_CAPSULES`] posed capsules), next to [`MAX_SAMPLE`] arm slices
+//! (a byte per slot, 4 KB).
 //!
 //! Not here: the schedule of iterations and when a run stops
 //! ([`crate::identify`]).
@@ -54,6 +55,9 @@ use crate::random::{below, uniform};
 use crate::space::ModelSpace;
 use crate::world::World;
 use rand_core::Rng;
+use slices::ArmSlices;
+
+mod slices;
 
 /// Most candidates a proposal is judged on, and the chunk in which an
 /// observation is scored.
@@ -136,6 +140,18 @@ pub struct ExactTest {
 /// Posed capsules of the still arms' likely candidates held at once; the
 /// candidates beyond them are judged by their box alone.
 const STILL_CAPSULES: usize = 64;
+
+/// One likely candidate of a still arm, as drawn: enough to pose it again.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct StillPick {
+    index: usize,
+    arm: u8,
+    level: u8,
+}
+
+/// The likely candidates of the still arms that one turn drew, in the order
+/// drawn: every arm but the moving one, up to [`MAX_SAMPLE`] each.
+type StillDraw = heapless::Vec<StillPick, { MAX_SAMPLE * (MAX_ARMS - 1) }>;
 
 /// One likely candidate of a still arm: the box around its posed links,
 /// its weight, and where its capsules are in [`Still::capsules`] (`None`
@@ -243,8 +259,9 @@ pub struct Exact<const E: usize> {
     /// Tests in a row for which no proposed motion could tell any two
     /// relevant candidates apart.
     uninformative: u32,
-    /// The still arms as the test chosen last judged them.
-    still: Option<Still>,
+    /// The still candidates the test chosen last was judged against, posed
+    /// again by [`Exact::observe`].
+    still: StillDraw,
 }
 
 fn entropy(p: f32) -> f32 {
@@ -272,7 +289,7 @@ impl<const E: usize> Exact<E> {
             margin: 1,
             contact_margin: [0.0; MAX_ARMS],
             uninformative: 0,
-            still: None,
+            still: StillDraw::new(),
         }
     }
 
@@ -346,7 +363,7 @@ impl<const E: usize> Exact<E> {
             *slot = 0.5 * robot.arm_reach(a) * encoders.max(params.check_spacing * 0.5);
         }
         self.uninformative = 0;
-        self.still = None;
+        self.still.clear();
         true
     }
 
@@ -527,51 +544,79 @@ impl<const E: usize> Exact<E> {
         }
     }
 
-    /// The likely candidates of every arm but `moving`, held at `q`, into
-    /// `still` (`None` when there are none): those of the likeliest whose
-    /// weight is at least [`STILL_WEIGHT`] of their arm's best. Built in
-    /// the caller's place, out of line: a [`Still`] is 11 KB.
+    /// The likely candidates of every arm but `moving` into `drawn`: those
+    /// of the likeliest whose weight is at least [`STILL_WEIGHT`] of their
+    /// arm's best. Out of line: its sample is not added to the caller's
+    /// frame.
     #[inline(never)]
-    #[allow(clippy::too_many_arguments)]
-    fn still_reach<S: ModelSpace>(
-        &self,
-        space: &S,
-        robot: &Robot,
-        world: &ScreenedWorld<'_>,
-        moving: usize,
-        q: &JointVector,
-        rng: &mut dyn Rng,
-        still: &mut Option<Still>,
-    ) {
-        let mut stack = ArmStack::new();
+    fn draw_still(&self, robot: &Robot, moving: usize, rng: &mut dyn Rng, drawn: &mut StillDraw) {
+        drawn.clear();
         let mut sample = heapless::Vec::new();
-        for (a, (arm, factor)) in robot.arms().iter().zip(&self.factors).enumerate() {
+        for (a, _) in robot.arms().iter().zip(&self.factors).enumerate() {
             if a == moving {
                 continue;
             }
-            let motions = JointMotions::new(robot, q);
             self.likeliest(a, self.params.sample, rng, &mut sample);
-            stack.reset(arm.mount);
-            let mut previous = Slice::new();
             for &(index, level) in &sample {
                 if self.weight(level) < STILL_WEIGHT {
                     continue;
                 }
-                let slots = Self::slice(space, robot, factor, a, index);
-                let shared = shared_prefix(&previous, &slots);
-                previous = slots.clone();
-                if stack.advance(robot, world, a as u8, &slots, shared, &motions) {
-                    continue;
-                }
-                let still = still.get_or_insert_with(|| Still {
-                    around: Reach::of(&[]),
-                    each: heapless::Vec::new(),
-                    capsules: heapless::Vec::new(),
-                    total: 0.0,
-                });
-                if still.add(&stack.capsules, self.weight(level)).is_err() {
+                let pick = StillPick {
+                    index,
+                    arm: a as u8,
+                    level,
+                };
+                // MAX_SAMPLE for each arm but one: never refused.
+                if drawn.push(pick).is_err() {
                     break;
                 }
+            }
+        }
+    }
+
+    /// The candidates `drawn` held at `q`, into `still` (`None` when none
+    /// is free of the world). Built in the caller's place, out of line: a
+    /// [`Still`] is 11 KB.
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn pose_still<S: ModelSpace>(
+        &self,
+        space: &S,
+        robot: &Robot,
+        world: &ScreenedWorld<'_>,
+        q: &JointVector,
+        drawn: &StillDraw,
+        still: &mut Option<Still>,
+    ) {
+        *still = None;
+        let motions = JointMotions::new(robot, q);
+        let mut stack = ArmStack::new();
+        let mut posing = None;
+        let mut previous = Slice::new();
+        for pick in drawn {
+            let a = usize::from(pick.arm);
+            let (Some(arm), Some(factor)) = (robot.arms().get(a), self.factors.get(a)) else {
+                continue;
+            };
+            if posing != Some(a) {
+                posing = Some(a);
+                stack.reset(arm.mount);
+                previous.clear();
+            }
+            let slots = Self::slice(space, robot, factor, a, pick.index);
+            let shared = shared_prefix(&previous, &slots);
+            previous = slots.clone();
+            if stack.advance(robot, world, pick.arm, &slots, shared, &motions) {
+                continue;
+            }
+            let still = still.get_or_insert_with(|| Still {
+                around: Reach::of(&[]),
+                each: heapless::Vec::new(),
+                capsules: heapless::Vec::new(),
+                total: 0.0,
+            });
+            if still.add(&stack.capsules, self.weight(pick.level)).is_err() {
+                break;
             }
         }
     }
@@ -604,9 +649,9 @@ impl<const E: usize> Exact<E> {
             arm: open.first().copied().unwrap_or(0) as u8,
             gain: -1.0,
         };
-        // The still arms as the chosen test's turn judged them, moved in
-        // at the end of that turn (observe reads them; select does not).
-        self.still = None;
+        // The still candidates the chosen test's turn drew, kept at the end
+        // of that turn (observe poses them again; select does not read them).
+        self.still.clear();
         // When no motion is informative: the one that the most candidates
         // predict to be free of everything, the other arms' reach included,
         // so that the arm gets somewhere new (a touch would bring it back).
@@ -614,8 +659,9 @@ impl<const E: usize> Exact<E> {
         let mut escape: Option<(f32, ExactTest, usize)> = None;
         let mut best_turn = 0;
         let mut sample = heapless::Vec::new();
-        let mut slices: heapless::Vec<Slice, MAX_SAMPLE> = heapless::Vec::new();
+        let mut slices = ArmSlices::new();
         let mut verdicts = [Verdict::Free; MAX_SAMPLE];
+        let mut drawn = StillDraw::new();
         for (turn, &arm) in open.iter().enumerate() {
             let Some(factor) = self.factors.get(arm) else {
                 continue;
@@ -625,14 +671,15 @@ impl<const E: usize> Exact<E> {
             for &(index, _) in &sample {
                 // `sample` and `slices` hold MAX_SAMPLE each: never refused.
                 if slices
-                    .push(Self::slice(space, robot, factor, arm, index))
+                    .push(&Self::slice(space, robot, factor, arm, index))
                     .is_err()
                 {
                     break;
                 }
             }
             let mut still = None;
-            self.still_reach(space, robot, &screened, arm, q0, rng, &mut still);
+            self.draw_still(robot, arm, rng, &mut drawn);
+            self.pose_still(space, robot, &screened, q0, &drawn, &mut still);
             let bounds = self.bounds(robot, arm);
             // This arm's share of the proposals, more of them when few
             // candidates are left to judge them on: `proposals · sample`
@@ -698,14 +745,18 @@ impl<const E: usize> Exact<E> {
                     best_turn = turn;
                 }
             }
-            // The test chosen so far is this turn's, or one whose still arms
-            // are held already: each turn's are moved in, never copied.
+            // The test chosen so far is this turn's, or one whose still
+            // candidates are kept already.
             let chosen_turn = match escape {
                 Some((_, _, escape_turn)) if best.gain <= 0.0 => escape_turn,
                 _ => best_turn,
             };
             if chosen_turn == turn {
-                self.still = still;
+                // As long as `drawn`: never refused.
+                self.still.clear();
+                if self.still.extend_from_slice(&drawn).is_err() {
+                    self.still.clear();
+                }
             }
         }
         if best.gain <= 0.0
@@ -740,8 +791,10 @@ impl<const E: usize> Exact<E> {
         let screened = ScreenedWorld::new(world);
         let bounds = self.bounds(robot, arm);
         let mut chunk: heapless::Vec<usize, MAX_SAMPLE> = heapless::Vec::new();
-        let mut slices: heapless::Vec<Slice, MAX_SAMPLE> = heapless::Vec::new();
+        let mut slices = ArmSlices::new();
         let mut verdicts = [Verdict::Free; MAX_SAMPLE];
+        let mut still = None;
+        self.pose_still(space, robot, &screened, q0, &self.still, &mut still);
         let mut next = 0;
         while next < factor.size {
             chunk.clear();
@@ -755,7 +808,7 @@ impl<const E: usize> Exact<E> {
                 if live
                     && (chunk.push(next).is_err()
                         || slices
-                            .push(Self::slice(space, robot, &factor, arm, next))
+                            .push(&Self::slice(space, robot, &factor, arm, next))
                             .is_err())
                 {
                     break;
@@ -771,7 +824,7 @@ impl<const E: usize> Exact<E> {
                 q0,
                 &test.target,
                 self.params.check_spacing,
-                self.still.as_ref(),
+                still.as_ref(),
                 verdicts,
             );
             for (&index, verdict) in chunk.iter().zip(verdicts.iter()) {
@@ -790,8 +843,11 @@ impl<const E: usize> Exact<E> {
         self.rescore(arm);
     }
 
-    fn bounds(&self, robot: &Robot, arm: usize) -> Bounds {
-        Bounds::new(robot, self.contact_margin.get(arm).copied().unwrap_or(0.0))
+    fn bounds<'r>(&self, robot: &'r Robot, arm: usize) -> Bounds<'r> {
+        Bounds {
+            robot,
+            margin: self.contact_margin.get(arm).copied().unwrap_or(0.0),
+        }
     }
 
     /// Finds arm `arm`'s best again and drops the candidates too far behind.
@@ -837,14 +893,14 @@ fn focused_goal(
     bounds: &Bounds,
     world: &ScreenedWorld<'_>,
     arm: usize,
-    slices: &[Slice],
+    slices: &ArmSlices,
     q0: &JointVector,
     rng: &mut dyn Rng,
     verdicts: &mut [Verdict],
 ) -> JointVector {
     let mut goal = *q0;
     for _ in 0..FOCUS_DRAWS {
-        goal = random_goal(&bounds.shrunk, arm, q0, rng);
+        goal = random_goal(bounds.robot, arm, q0, rng);
         predict_path(
             bounds, world, arm, slices, &goal, &goal, 1.0, None, verdicts,
         );
@@ -895,19 +951,10 @@ fn propose(
 }
 
 /// The robot as a prediction of arm `arm` sees it: capsules grown, and
-/// shrunk, by the arm's contact margin.
-struct Bounds {
-    grown: Robot,
-    shrunk: Robot,
-}
-
-impl Bounds {
-    fn new(robot: &Robot, margin: f32) -> Self {
-        Bounds {
-            grown: robot.with_capsule_margin(margin),
-            shrunk: robot.with_capsule_margin(-margin),
-        }
-    }
+/// shrunk, by the arm's contact margin as they are posed.
+struct Bounds<'r> {
+    robot: &'r Robot,
+    margin: f32,
 }
 
 /// The verdict of each slice of arm `arm` along the straight path from
@@ -920,7 +967,7 @@ fn predict_path(
     bounds: &Bounds,
     world: &ScreenedWorld<'_>,
     arm: usize,
-    slices: &[Slice],
+    slices: &ArmSlices,
     q0: &JointVector,
     target: &JointVector,
     spacing: f32,
@@ -935,6 +982,7 @@ fn predict_path(
         .fold(0.0f32, f32::max);
     let points = (libm::ceilf(largest / spacing) as usize).clamp(1, MAX_CHECKS);
     let path = Path {
+        robot: bounds.robot,
         world,
         arm,
         slices,
@@ -944,7 +992,7 @@ fn predict_path(
     };
     let mut grown = [Contact::Clear; MAX_SAMPLE];
     let grown = grown.get_mut(..slices.len()).unwrap_or_default();
-    path.sweep(&bounds.grown, still, grown);
+    path.sweep(bounds.margin, still, grown);
     let mut shrunk = [Contact::Skip; MAX_SAMPLE];
     let shrunk = shrunk.get_mut(..slices.len()).unwrap_or_default();
     for (s, g) in shrunk.iter_mut().zip(grown.iter()) {
@@ -952,7 +1000,7 @@ fn predict_path(
             *s = Contact::Clear;
         }
     }
-    path.sweep(&bounds.shrunk, None, shrunk);
+    path.sweep(-bounds.margin, None, shrunk);
     for ((verdict, g), s) in out.iter_mut().zip(grown.iter()).zip(shrunk.iter()) {
         *verdict = match (g, s) {
             (_, Contact::Touches) => Verdict::Touches,
@@ -974,35 +1022,46 @@ enum Contact {
 }
 
 struct Path<'a, 'w> {
+    robot: &'a Robot,
     world: &'a ScreenedWorld<'w>,
     arm: usize,
-    slices: &'a [Slice],
+    slices: &'a ArmSlices,
     q0: &'a JointVector,
     target: &'a JointVector,
     points: usize,
 }
 
 impl Path<'_, '_> {
-    /// Sweeps the slices not marked `Skip` with `robot`'s capsules: a slice
-    /// that touches at a point is not posed at the later ones.
+    /// Sweeps the slices not marked `Skip` with the robot's capsules grown
+    /// by `margin` (shrunk when negative): a slice that touches at a point
+    /// is not posed at the later ones.
     #[inline(never)]
-    fn sweep(&self, robot: &Robot, still: Option<&Still>, found: &mut [Contact]) {
-        let Some(mount) = robot.arms().get(self.arm).map(|a| a.mount) else {
+    fn sweep(&self, margin: f32, still: Option<&Still>, found: &mut [Contact]) {
+        let Some(mount) = self.robot.arms().get(self.arm).map(|a| a.mount) else {
             return;
         };
-        let mut stack = ArmStack::new();
+        let mut stack = ArmStack::with_capsule_margin(margin);
         for k in (1..=self.points).rev() {
             let q = self.q0.lerp(self.target, k as f32 / self.points as f32);
-            let motions = JointMotions::new(robot, &q);
+            let motions = JointMotions::new(self.robot, &q);
             stack.reset(mount);
-            let mut previous: &[Slot] = &[];
-            for (slots, contact) in self.slices.iter().zip(found.iter_mut()) {
+            let mut previous = Slice::new();
+            for (index, contact) in found.iter_mut().enumerate() {
                 if matches!(contact, Contact::Skip | Contact::Touches) {
                     continue;
                 }
-                let shared = shared_prefix(previous, slots);
-                let touches =
-                    stack.advance(robot, self.world, self.arm as u8, slots, shared, &motions);
+                let Some(slots) = self.slices.get(index) else {
+                    break;
+                };
+                let shared = shared_prefix(&previous, &slots);
+                let touches = stack.advance(
+                    self.robot,
+                    self.world,
+                    self.arm as u8,
+                    &slots,
+                    shared,
+                    &motions,
+                );
                 previous = slots;
                 if touches {
                     *contact = Contact::Touches;

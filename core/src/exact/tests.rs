@@ -201,13 +201,14 @@ fn a_motion_moves_only_one_arm_within_its_limits() {
 #[test]
 fn memory_at_baxter_scale() {
     // Baxter's order problem: 2 × 7! = 10,080 candidates, one byte each,
-    // plus the still arm's candidates as the last test judged them (a box
-    // and a weight each, and the first 64 posed capsules).
+    // plus which still candidates the last test was judged against (an
+    // index, an arm and a level each; posed again when it is observed).
     let size = size_of::<Exact<10_080>>();
     std::println!(
-        "size_of::<Exact<10080>>() = {size} bytes (still arm {}, test {})",
+        "size_of::<Exact<10080>>() = {size} bytes (still candidates drawn {}, posed {}, test {})",
+        size_of::<StillDraw>(),
         size_of::<Option<Still>>(),
         size_of::<ExactTest>()
     );
-    assert!(size < 22 * 1024, "{size} bytes");
+    assert!(size < 15 * 1024, "{size} bytes");
 }

@@ -178,18 +178,6 @@ impl Robot {
                 .all(|(v, m)| v.is_finite() && *v >= m.joint.lower && *v <= m.joint.upper)
     }
 
-    /// The robot with every collision capsule's radius grown by `margin`
-    /// (shrunk for a negative one, never below zero).
-    pub fn with_capsule_margin(&self, margin: f32) -> Robot {
-        let mut robot = self.clone();
-        for module in &mut robot.modules {
-            for capsule in &mut module.link.capsules {
-                capsule.radius = (capsule.radius + margin).max(0.0);
-            }
-        }
-        robot
-    }
-
     /// An upper bound on how far any link point of arm `arm` lies from its
     /// mount, over all orders of its modules: the sum of the link
     /// offsets plus the farthest capsule point of any link.
