@@ -278,13 +278,7 @@ fn identify<
         sensor: problem.sensor,
         seed: seeds.plant,
     };
-    let parts = problem.parts()?;
-    let built =
-        arena::place(|| build::<S, P, B, E, K>(parts, params, start, seeds.identifier, truth))
-            .ok_or("the identifier does not fit its static slot")?;
-    let identifier = built
-        .as_mut()
-        .map_err(|_| "the identifier refused the problem")?;
+    let identifier = build::<S, P, B, E, K>(problem, params, start, seeds.identifier, truth)?;
     // The stack the build took, then the paint again for the run's own.
     let build_stack = measure::stack_peak();
     measure::paint_stack();
@@ -351,25 +345,34 @@ fn draw<S: ModelSpace>(
     .ok_or("no true model is free at the start")
 }
 
-/// Out of line: its temporaries are gone before the first selection. The
+/// The identifier, built in its static slot from the problem's parts. Out
+/// of line: the parts and the temporaries of making them are gone before
+/// the first selection, not held in a caller's frame during the run. The
 /// identifier seeds itself, in its slot, at the first `next_action`.
 #[inline(never)]
 fn build<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>(
-    parts: Parts<S>,
+    problem: &Problem<S>,
     params: Params,
     start: JointVector,
     seed: u64,
     truth: Model,
-) -> Result<Identifier<S, P, B, E, K>, IdentifierError> {
-    Identifier::unseeded(
-        parts.robot,
-        parts.world,
-        parts.space,
-        params,
-        start,
-        seed,
-        Some(truth),
-    )
+) -> Result<&'static mut Identifier<S, P, B, E, K>, &'static str> {
+    let parts = problem.parts()?;
+    let built = arena::place(|| {
+        Identifier::unseeded(
+            parts.robot,
+            parts.world,
+            parts.space,
+            params,
+            start,
+            seed,
+            Some(truth),
+        )
+    })
+    .ok_or("the identifier does not fit its static slot")?;
+    built
+        .as_mut()
+        .map_err(|_| "the identifier refused the problem")
 }
 
 /// The robot, world and space of a generated problem.
