@@ -14,7 +14,7 @@ cd "$repo"
 started=$(date +%s%N)
 # The test profile, as `cargo test` builds the libraries: after the
 # workspace tests only the two binaries are compiled and linked.
-"${CARGO:-cargo}" build --profile test --quiet -p bodyschema -p bodyschema-sim
+"${CARGO:-cargo}" build --profile test --quiet -p bodyschema --bins
 built=$(date +%s%N)
 env_file=$(mktemp)
 trap 'rm -f "$env_file"' EXIT

@@ -4,6 +4,7 @@
 //! the same driver, with the same frames and log, as a real robot).
 
 use super::{CliError, progress_bar};
+use crate::modules;
 use bodyschema_core::kinematics::Model;
 use bodyschema_host::bus::timing::SpeedFactor;
 use bodyschema_host::bus::{Bus, LoopbackBus, SocketCan};
@@ -17,7 +18,7 @@ use bodyschema_host::robot::{
 };
 use bodyschema_host::seeds::TrialSeeds;
 use bodyschema_host::simulate::trial_truth;
-use bodyschema_sim::{SimOptions, Simulator};
+use bodyschema_sim::SimOptions;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -148,13 +149,11 @@ impl Modules {
         let seeds = TrialSeeds::new(args.seed.unwrap_or(problem.simulation.seed), 0);
         let truth = match &args.truth {
             Some(spec) => {
-                bodyschema_sim::parse_truth(problem, spec).map_err(|e| format!("--truth {e}"))?
+                modules::parse_truth(problem, spec).map_err(|e| format!("--truth {e}"))?
             }
             None => trial_truth(problem, seeds.truth)?,
         };
         let options = SimOptions {
-            speed: args.speed,
-            rate: args.rate,
             seed: seeds.plant,
             mute_after: None,
             reboot_after: None,
@@ -163,13 +162,20 @@ impl Modules {
                 .sensor_noise()
                 .map_err(|(key, message)| format!("{key}: {message}"))?,
         };
-        let mut sim = Simulator::new(problem, truth, &options, Instant::now())?;
+        let mut sim = modules::simulator(
+            problem,
+            truth,
+            args.speed,
+            args.rate,
+            &options,
+            Instant::now(),
+        )?;
         let bus = LoopbackBus::new();
         let mut endpoint = bus.endpoint(LOOPBACK);
         let stop = Arc::new(AtomicBool::new(false));
         let flag = Arc::clone(&stop);
         let thread = std::thread::spawn(move || {
-            bodyschema_sim::run(&mut endpoint, &mut sim, &flag)
+            modules::run(&mut endpoint, &mut sim, &flag)
                 .map_err(|e| format!("the emulated modules: {e}"))?;
             Ok(*sim.truth())
         });

@@ -1,10 +1,12 @@
 //! The `bodyschema` command: `simulate`, `experiment`, `identify` (on a
 //! CAN bus, or `--loopback` against the module simulator in process) and
-//! `check`, on top of the `bodyschema-host` library.
+//! `check`, on top of the `bodyschema-host` library; and [`modules`], the
+//! module simulator on a bus, which the `bodyschema-sim` command runs.
 
 mod check;
 mod experiment;
 mod identify;
+pub mod modules;
 mod simulate;
 
 use bodyschema_host::simulate::NoiseOverride;

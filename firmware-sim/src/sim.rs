@@ -40,26 +40,49 @@
 //! gets its replies.
 
 use crate::node::{Contact, Encoder, Node, NodeConfig};
-use bodyschema_core::kinematics::{JointVector, Model};
+use bodyschema_core::kinematics::{JointVector, Model, Robot};
 use bodyschema_core::plant::{Plant, SensorNoise};
+use bodyschema_core::sensor::SensorPdf;
 use bodyschema_core::wire::{
     self, FirmwareVersion, Heartbeat, Info, Message, ModuleKind, NodeId, NodeState, Setpoint,
     Target,
 };
-use bodyschema_host::bus::Frame;
-use bodyschema_host::bus::timing::{Floor, SpeedFactor};
-use bodyschema_host::config::Problem;
+use bodyschema_core::world::World;
+use embedded_can::Frame;
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
 
-/// How to run the simulator, besides the problem and the truth.
+/// The modules as built, from the caller's description: the robot (its
+/// modules' joints and links), the world its plant checks for contact, the
+/// start configuration, each module's node id and name, and the clocks.
+#[derive(Debug, Clone)]
+pub struct SimSetup {
+    pub robot: Robot,
+    pub world: World,
+    /// Where every joint stands at power-on, module order.
+    pub start: JointVector,
+    /// Node id of every module, module order.
+    pub nodes: Vec<NodeId>,
+    /// Name of every module, module order (for reports).
+    pub names: Vec<String>,
+    /// Step of the plant's contact checks along a motion, rad or m.
+    pub plant_increment: f32,
+    /// Where a joint may really be when its encoder reads a command (the
+    /// plant's draws).
+    pub sensor: SensorPdf,
+    /// Robot time of one setpoint (one control period), s.
+    pub period: f64,
+    /// Wall-clock time between heartbeats.
+    pub heartbeat: Duration,
+    /// Wall-clock time after a setpoint at which a tracking module holds.
+    pub watchdog: Duration,
+}
+
+/// Seeds and injected faults, besides the modules and the truth.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimOptions {
-    pub speed: SpeedFactor,
-    /// Setpoints per second the modules assume; omitted: `bus.control_rate`.
-    pub rate: Option<f64>,
     /// Seed of the encoder errors.
     pub seed: u64,
     /// Fault injection: this node falls silent after answering this many
@@ -75,8 +98,6 @@ pub struct SimOptions {
 impl Default for SimOptions {
     fn default() -> Self {
         SimOptions {
-            speed: SpeedFactor::REAL_TIME,
-            rate: None,
             seed: 1,
             mute_after: None,
             reboot_after: None,
@@ -159,61 +180,51 @@ const NOISE_STREAM: u64 = 0x6e01_5e5e_75a1_f11d;
 pub const BATCH_TIMEOUT: Duration = Duration::from_millis(50);
 
 impl Simulator {
-    /// The modules of `problem` at its start configuration, with `truth` as
-    /// the true model. Errors: the truth is not in the space or touches
-    /// something at the start, or the `[bus]` section is invalid.
+    /// The modules of `setup` at its start configuration, with `truth` as
+    /// the true model. Errors: the truth touches something at the start or
+    /// does not fit the robot, a joint's limits do not fit the wire, or
+    /// `setup` names fewer or more nodes than modules.
     pub fn new(
-        problem: &Problem,
+        setup: SimSetup,
         truth: Model,
         options: &SimOptions,
         now: Instant,
     ) -> Result<Simulator, String> {
-        use bodyschema_core::space::ModelSpace;
-        let setup = &problem.setup;
-        if problem.space.rank(&truth).is_none() {
+        let modules = setup.robot.module_count();
+        if setup.nodes.len() != modules || setup.names.len() != modules {
             return Err(format!(
-                "the truth {truth} is not a model of {}'s {:?} space",
-                problem.name(),
-                problem.space_name
-            )
-            .to_lowercase());
+                "{modules} modules, but {} node ids and {} names",
+                setup.nodes.len(),
+                setup.names.len()
+            ));
+        }
+        if !(setup.period.is_finite() && setup.period > 0.0) {
+            return Err(format!(
+                "control period {} s: expected a positive time",
+                setup.period
+            ));
         }
         let plant = Plant::new(
             setup.robot.clone(),
-            setup.world.clone(),
+            setup.world,
             truth,
             setup.start,
-            problem.simulation.plant_increment,
-            problem.sensor_pdf(),
+            setup.plant_increment,
+            setup.sensor,
             options.seed,
         )
         .map_err(|e| format!("the truth {truth}: {e}"))?;
-        let mut bus = problem.bus.clone();
-        if let Some(rate) = options.rate {
-            bus.control_rate = rate;
-        }
-        let modules = setup.robot.module_count();
-        bus.validate(modules)
-            .map_err(|(key, message)| match options.rate {
-                Some(rate) if key == "bus.control_rate" => format!("--rate {rate}: {message}"),
-                _ => format!("{}: key `{key}`: {message}", problem.source),
-            })?;
         let mut rng = Xoshiro256PlusPlus::seed_from_u64(options.seed ^ 0x5eed_e4c0_de00_0000);
         let mut nodes = Vec::with_capacity(modules);
-        for ((index, module), raw) in setup
+        for (index, ((module, node), name)) in setup
             .robot
             .modules()
             .iter()
+            .zip(setup.nodes)
+            .zip(setup.names)
             .enumerate()
-            .zip(bus.node_ids(modules))
         {
             let joint = &module.joint;
-            let name = setup
-                .module_names
-                .get(index)
-                .cloned()
-                .unwrap_or_else(|| format!("module {index}"));
-            let node = NodeId::new(raw).ok_or_else(|| format!("bad node id {raw}"))?;
             let (Ok(lower), Ok(upper)) = (
                 wire::lower_limit_to_micro(joint.lower),
                 wire::upper_limit_to_micro(joint.upper),
@@ -238,7 +249,7 @@ impl Simulator {
                 origin: start,
             };
             let mut node = Node::new(config, encoder, start, now);
-            node.muted = options.mute_after == Some((raw, 0));
+            node.muted = options.mute_after == Some((node.config.node.get(), 0));
             nodes.push(node);
         }
         Ok(Simulator {
@@ -248,12 +259,10 @@ impl Simulator {
             plant,
             truth,
             q_true: setup.start,
-            period: 1.0 / bus.control_rate,
-            increment: f64::from(problem.simulation.plant_increment),
-            heartbeat_wall: options
-                .speed
-                .wall(f64::from(wire::HEARTBEAT_PERIOD_MS) / 1000.0, Floor::Period),
-            watchdog_wall: options.speed.wall(bus.watchdog, Floor::Timeout),
+            period: setup.period,
+            increment: f64::from(setup.plant_increment),
+            heartbeat_wall: setup.heartbeat,
+            watchdog_wall: setup.watchdog,
             mute_after: options.mute_after,
             reboot_after: options.reboot_after,
             noise: options.noise,
@@ -298,7 +307,7 @@ impl Simulator {
         }
     }
 
-    fn emit(&mut self, index: usize, message: Message, out: &mut Vec<Frame>) {
+    fn emit<F: Frame>(&mut self, index: usize, message: Message, out: &mut Vec<F>) {
         let Some(node) = self.nodes.get_mut(index) else {
             return;
         };
@@ -310,7 +319,7 @@ impl Simulator {
             Message::Heartbeat(_) => node.record.heartbeats += 1,
             _ => {}
         }
-        if let Ok(frame) = message.encode::<Frame>() {
+        if let Ok(frame) = message.encode::<F>() {
             self.stats.frames_sent += 1;
             out.push(frame);
         }
@@ -327,7 +336,7 @@ impl Simulator {
     }
 
     /// Takes one received frame; appends the replies to `out`.
-    pub fn handle_frame(&mut self, now: Instant, frame: &Frame, out: &mut Vec<Frame>) {
+    pub fn handle_frame<F: Frame>(&mut self, now: Instant, frame: &F, out: &mut Vec<F>) {
         self.stats.frames_received += 1;
         let message = match Message::decode(frame) {
             Ok(message) => message,
@@ -393,7 +402,13 @@ impl Simulator {
 
     /// Adds a setpoint to the current batch; runs the batch once every
     /// module has one.
-    fn collect(&mut self, now: Instant, index: usize, setpoint: Setpoint, out: &mut Vec<Frame>) {
+    fn collect<F: Frame>(
+        &mut self,
+        now: Instant,
+        index: usize,
+        setpoint: Setpoint,
+        out: &mut Vec<F>,
+    ) {
         let Some(node) = self.nodes.get(index) else {
             return;
         };
@@ -452,7 +467,7 @@ impl Simulator {
 
     /// One control period: every setpoint of the batch taken into account,
     /// the joints moved together, one state reply per setpoint.
-    fn run_batch(&mut self, now: Instant, out: &mut Vec<Frame>) {
+    fn run_batch<F: Frame>(&mut self, now: Instant, out: &mut Vec<F>) {
         let batch = std::mem::replace(&mut self.batch, vec![None; self.nodes.len()]);
         self.batch_since = None;
         let period = self.period;
@@ -645,7 +660,7 @@ impl Simulator {
     }
 
     /// Heartbeats and watchdogs. Returns when to poll again at the latest.
-    pub fn poll(&mut self, now: Instant, out: &mut Vec<Frame>) -> Instant {
+    pub fn poll<F: Frame>(&mut self, now: Instant, out: &mut Vec<F>) -> Instant {
         let mut next = now + self.heartbeat_wall;
         if let Some(since) = self.batch_since {
             if now >= since + BATCH_TIMEOUT {

@@ -1,5 +1,4 @@
-//! Tests of the simulator: the `--truth` syntax, the start check and the
-//! encoder, then the modules sans I/O: frames and synthetic instants in,
+//! Tests of the simulator: the start check and the encoder, then the modules sans I/O: frames and synthetic instants in,
 //! frames out (boot and info, a control period, the batch timeout, a
 //! joint-limit fault, the watchdog, the emergency stop, a contact and the
 //! way back out of it), and the collision sensor's errors and repeated
@@ -8,41 +7,44 @@
 use super::*;
 use crate::node::Node;
 use crate::sim::BATCH_TIMEOUT;
+use bodyschema_core::kinematics::Model;
 use bodyschema_core::plant::SensorNoise;
 use bodyschema_core::wire::{
     self, Faults, Message, NodeId, NodeState, PROTOCOL_VERSION, Setpoint, State, Target,
 };
+use bodyschema_host::bus::Frame;
+use bodyschema_host::config::Problem;
 use bodyschema_host::seeds::TrialSeeds;
 use bodyschema_host::simulate::trial_truth;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 fn load(name: &str) -> Problem {
     Problem::load(&format!("embedded:{name}")).unwrap()
 }
 
-#[test]
-fn truth_specs_in_the_display_syntax() {
-    let problem = load("arm4-order.toml");
-    let model = parse_truth(&problem, "[0z 2z 1z 3z]").unwrap();
-    assert_eq!(model.to_string(), "[0z 2z 1z 3z]");
-    assert_eq!(parse_truth(&problem, "0 2 1 3").unwrap(), model);
-    assert_eq!(parse_truth(&problem, " 0z,2z,1z,3z ").unwrap(), model);
-    for (spec, says) in [
-        ("0z 2z 1z", "expected 4 chain positions"),
-        ("0z 2z 1z 9z", "no module 9"),
-        ("0z 2z 1z 3w", "unknown axis"),
-        ("0z 2z 1z zz", "expected a module index"),
-        ("0z 0z 1z 3z", "not a model of arm4-order's space"),
-        ("0x 2z 1z 3z", "each with its own axis"),
-    ] {
-        let error = parse_truth(&problem, spec).unwrap_err();
-        assert!(error.contains(says), "{spec}: {error}");
+/// The modules of `problem` in real time: its robot, start, module names
+/// and `[bus]` node ids and rates, 10 Hz heartbeats.
+fn sim_setup(problem: &Problem) -> SimSetup {
+    let setup = &problem.setup;
+    let modules = setup.robot.module_count();
+    SimSetup {
+        robot: setup.robot.clone(),
+        world: setup.world.clone(),
+        start: setup.start,
+        nodes: (problem.bus.node_ids(modules).into_iter())
+            .map(|raw| NodeId::new(raw).unwrap())
+            .collect(),
+        names: setup.module_names.clone(),
+        plant_increment: problem.simulation.plant_increment,
+        sensor: problem.sensor_pdf(),
+        period: 1.0 / problem.bus.control_rate,
+        heartbeat: Duration::from_millis(u64::from(wire::HEARTBEAT_PERIOD_MS)),
+        watchdog: Duration::from_secs_f64(problem.bus.watchdog),
     }
-    let axes = load("baxter-axes.toml");
-    let nominal = "0z 1z 2z 3z 4z 5z 6z 7z 8z 9z 10z 11z 12z 13z";
-    assert!(parse_truth(&axes, nominal).is_ok());
-    let known_axis_changed = "0x 1z 2z 3z 4z 5z 6z 7z 8z 9z 10z 11z 12z 13z";
-    assert!(parse_truth(&axes, known_axis_changed).is_err());
+}
+
+fn simulator(problem: &Problem, truth: Model, options: &SimOptions, now: Instant) -> Simulator {
+    Simulator::new(sim_setup(problem), truth, options, now).unwrap()
 }
 
 #[test]
@@ -65,16 +67,21 @@ fn a_truth_in_collision_at_the_start_is_refused() {
             )
         });
     let colliding = colliding.expect("some order of arm4 touches something at the start");
-    let error =
-        Simulator::new(&problem, colliding, &SimOptions::default(), Instant::now()).unwrap_err();
+    let error = Simulator::new(
+        sim_setup(&problem),
+        colliding,
+        &SimOptions::default(),
+        Instant::now(),
+    )
+    .unwrap_err();
     assert!(error.contains("in collision at the start"), "{error}");
 }
 
 #[test]
 fn the_encoder_error_is_within_the_accuracy_and_zero_at_the_start() {
     let problem = load("baxter-axes.toml");
-    let truth = parse_truth(&problem, "0z 1z 2z 3z 4z 5z 6z 7z 8z 9z 10z 11z 12z 13z").unwrap();
-    let sim = Simulator::new(&problem, truth, &SimOptions::default(), Instant::now()).unwrap();
+    let truth = Model::nominal(&problem.setup.robot);
+    let sim = simulator(&problem, truth, &SimOptions::default(), Instant::now());
     for (node, module) in sim.nodes().iter().zip(problem.setup.robot.modules()) {
         let accuracy = f64::from(module.joint.accuracy);
         let start = node.reading;
@@ -103,8 +110,8 @@ fn booted() -> (Simulator, Instant) {
         ..SimOptions::default()
     };
     let t0 = Instant::now();
-    let mut sim = Simulator::new(&problem, truth, &options, t0).unwrap();
-    let mut out = Vec::new();
+    let mut sim = simulator(&problem, truth, &options, t0);
+    let mut out: Vec<Frame> = Vec::new();
     sim.poll(t0, &mut out);
     assert_eq!(out.len(), 4, "one heartbeat per module");
     (sim, t0)
@@ -149,7 +156,7 @@ fn setpoint(raw: u8, position: i32, sequence: u16) -> Frame {
 /// One control period: a setpoint to every module (`targets`, node
 /// order); the replies.
 fn period(sim: &mut Simulator, now: Instant, targets: &[i32], sequence: u16) -> Vec<State> {
-    let mut out = Vec::new();
+    let mut out: Vec<Frame> = Vec::new();
     for (raw, &target) in (1..).zip(targets) {
         sim.handle_frame(now, &setpoint(raw, target, sequence), &mut out);
     }
@@ -165,8 +172,8 @@ fn modules_boot_with_a_heartbeat_then_answer_info_requests() {
     let problem = load("arm4-order.toml");
     let truth = trial_truth(&problem, TrialSeeds::new(1, 0).truth).unwrap();
     let t0 = Instant::now();
-    let mut sim = Simulator::new(&problem, truth, &SimOptions::default(), t0).unwrap();
-    let mut out = Vec::new();
+    let mut sim = simulator(&problem, truth, &SimOptions::default(), t0);
+    let mut out: Vec<Frame> = Vec::new();
     // Booting modules ignore the info request.
     let request = Message::InfoRequest {
         target: Target::All,
@@ -211,7 +218,7 @@ fn modules_boot_with_a_heartbeat_then_answer_info_requests() {
 fn a_control_period_moves_every_joint_at_most_its_speed_and_answers_in_node_order() {
     let (mut sim, t0) = booted();
     let start = readings(&sim);
-    let mut out = Vec::new();
+    let mut out: Vec<Frame> = Vec::new();
     // The setpoints of one period, in reverse node order: no reply until
     // the last module has its setpoint.
     let mut targets = start.clone();
@@ -245,7 +252,7 @@ fn a_control_period_moves_every_joint_at_most_its_speed_and_answers_in_node_orde
 fn an_incomplete_period_is_answered_after_the_batch_timeout() {
     let (mut sim, t0) = booted();
     let start = readings(&sim);
-    let mut out = Vec::new();
+    let mut out: Vec<Frame> = Vec::new();
     sim.handle_frame(t0, &setpoint(2, start[1], 1), &mut out);
     assert!(out.is_empty());
     let before = t0 + BATCH_TIMEOUT - Duration::from_millis(1);
@@ -276,7 +283,7 @@ fn a_setpoint_outside_the_travel_is_a_latched_fault_until_cleared() {
         (replies[0].position, replies[0].faults),
         (start[0], Faults::POSITION_LIMIT)
     );
-    let mut out = Vec::new();
+    let mut out: Vec<Frame> = Vec::new();
     let clear = Message::ClearFault {
         target: Target::Node(node(1)),
     };
@@ -294,7 +301,7 @@ fn the_watchdog_holds_a_module_whose_setpoints_stop() {
     let (mut sim, t0) = booted();
     let start = readings(&sim);
     period(&mut sim, t0, &start, 1);
-    let mut out = Vec::new();
+    let mut out: Vec<Frame> = Vec::new();
     // The watchdog is 100 ms: armed by the setpoint at t0.
     sim.poll(t0 + Duration::from_millis(99), &mut out);
     assert!(sim.nodes().iter().all(|n| n.state == NodeState::Tracking));
@@ -313,7 +320,7 @@ fn the_watchdog_holds_a_module_whose_setpoints_stop() {
 fn the_emergency_stop_halts_every_module_until_cleared() {
     let (mut sim, t0) = booted();
     let start = readings(&sim);
-    let mut out = Vec::new();
+    let mut out: Vec<Frame> = Vec::new();
     sim.handle_frame(
         t0,
         &Message::EmergencyStop.encode::<Frame>().unwrap(),
@@ -416,8 +423,8 @@ fn booted_with_noise(problem: &Problem, noise: SensorNoise, seed: u64) -> Simula
         seed,
         ..SimOptions::default()
     };
-    let mut sim = Simulator::new(problem, truth, &options, Instant::now()).unwrap();
-    sim.poll(Instant::now(), &mut Vec::new());
+    let mut sim = simulator(problem, truth, &options, Instant::now());
+    sim.poll(Instant::now(), &mut Vec::<Frame>::new());
     sim
 }
 

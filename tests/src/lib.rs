@@ -58,13 +58,19 @@ pub fn seeded_truth(problem: &Problem, seed: u64) -> Model {
     }
 }
 
-/// The simulator's options `bodyschema-sim --seed SEED --speed 1000` uses.
+/// The simulator's options `bodyschema-sim --seed SEED` uses.
 pub fn sim_options(seed: u64) -> SimOptions {
     SimOptions {
-        speed: speed(),
-        rate: None,
         seed: TrialSeeds::new(seed, 0).plant,
         ..SimOptions::default()
+    }
+}
+
+/// The simulator of `problem` as `bodyschema-sim --speed 1000` runs it.
+pub fn simulator(problem: &Problem, truth: Model, options: &SimOptions) -> Simulator {
+    match bodyschema::modules::simulator(problem, truth, speed(), None, options, Instant::now()) {
+        Ok(sim) => sim,
+        Err(e) => panic!("{e}"),
     }
 }
 
@@ -108,17 +114,14 @@ impl Rig {
     ) -> Rig {
         let bus = LoopbackBus::new();
         let stop = Arc::new(AtomicBool::new(false));
-        let mut sim = match Simulator::new(problem, truth, options, Instant::now()) {
-            Ok(sim) => sim,
-            Err(e) => panic!("{e}"),
-        };
+        let mut sim = simulator(problem, truth, options);
         let mut endpoint = match faults {
             Some(faults) => bus.faulty_endpoint("loopback", faults),
             None => bus.endpoint("loopback"),
         };
         let flag = Arc::clone(&stop);
         let handle = std::thread::spawn(move || {
-            if let Err(e) = bodyschema_sim::run(&mut endpoint, &mut sim, &flag) {
+            if let Err(e) = bodyschema::modules::run(&mut endpoint, &mut sim, &flag) {
                 panic!("simulator: {e}");
             }
             sim.report()

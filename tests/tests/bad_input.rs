@@ -3,11 +3,12 @@
 //! written, overrides out of range, `bodyschema-sim --rate 0`, collision
 //! sensor error rates that are not probabilities.
 
+use bodyschema::modules::{parse_truth, simulator};
 use bodyschema_host::bus::timing::SpeedFactor;
 use bodyschema_host::config::Problem;
 use bodyschema_host::robot::{BusOverrides, DriverConfig};
 use bodyschema_host::simulate::NoiseOverride;
-use bodyschema_sim::{SimOptions, Simulator, parse_truth};
+use bodyschema_sim::SimOptions;
 use bodyschema_tests::refused;
 use std::time::Instant;
 
@@ -106,11 +107,15 @@ fn the_simulators_rate_flag_is_blamed_for_its_own_value() {
     let problem = Problem::load("embedded:arm4-order.toml").unwrap();
     let truth = parse_truth(&problem, "0z 1z 2z 3z").unwrap();
     for rate in [0.0, -5.0, f64::NAN, 1e9] {
-        let options = SimOptions {
-            rate: Some(rate),
-            ..SimOptions::default()
-        };
-        let message = Simulator::new(&problem, truth, &options, Instant::now()).unwrap_err();
+        let message = simulator(
+            &problem,
+            truth,
+            SpeedFactor::REAL_TIME,
+            Some(rate),
+            &SimOptions::default(),
+            Instant::now(),
+        )
+        .unwrap_err();
         assert!(
             message.starts_with(&format!("--rate {rate}: expected a rate in (0, 10000] Hz")),
             "{message}"

@@ -5,11 +5,9 @@
 
 use bodyschema_host::bus::SocketCan;
 use bodyschema_host::robot::identify;
-use bodyschema_sim::Simulator;
-use bodyschema_tests::{options, problem, seeded_truth, sim_options};
+use bodyschema_tests::{options, problem, seeded_truth, sim_options, simulator};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Instant;
 
 #[test]
 #[ignore = "needs a vcan0 interface (or BODYSCHEMA_VCAN); run with --ignored where it exists"]
@@ -19,11 +17,11 @@ fn arm4_order_is_identified_over_vcan0() {
     let (mut sim_bus, host_bus) = (open(), open());
     let problem = problem("arm4-order.toml");
     let truth = seeded_truth(&problem, 1);
-    let mut sim = Simulator::new(&problem, truth, &sim_options(1), Instant::now()).unwrap();
+    let mut sim = simulator(&problem, truth, &sim_options(1));
     let stop = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&stop);
     let thread = std::thread::spawn(move || {
-        bodyschema_sim::run(&mut sim_bus, &mut sim, &flag).unwrap();
+        bodyschema::modules::run(&mut sim_bus, &mut sim, &flag).unwrap();
         sim.report()
     });
     let result = identify(&problem, Box::new(host_bus), options());

@@ -1,12 +1,14 @@
 //! `bodyschema-sim --iface vcan0 --config configs/baxter-order.toml
-//! [--truth SPEC | --seed S] [--rate HZ] [--speed S]`
+//! [--truth SPEC | --seed S] [--rate HZ] [--speed S]`: every module of a
+//! configured robot as a CAN node on a SocketCAN interface.
 
+use bodyschema::modules::{parse_truth, run, simulator};
 use bodyschema_host::bus::timing::SpeedFactor;
 use bodyschema_host::bus::{Bus, SocketCan};
 use bodyschema_host::config::Problem;
 use bodyschema_host::seeds::TrialSeeds;
 use bodyschema_host::simulate::{NoiseOverride, trial_truth};
-use bodyschema_sim::{SimOptions, Simulator, parse_truth, run};
+use bodyschema_sim::SimOptions;
 use clap::Parser;
 use std::process::ExitCode;
 use std::sync::Arc;
@@ -15,7 +17,11 @@ use std::time::Instant;
 
 /// Emulate every module of a configured chain as a CAN node.
 #[derive(Debug, Parser)]
-#[command(name = "bodyschema-sim", version, about)]
+#[command(
+    name = "bodyschema-sim",
+    version,
+    about = "Emulated bodyschema joint modules on a CAN bus"
+)]
 struct Args {
     /// SocketCAN interface, e.g. vcan0.
     #[arg(long)]
@@ -91,14 +97,19 @@ fn run_main(args: Args) -> Result<(), String> {
         .sensor_noise()
         .map_err(|(key, message)| format!("{key}: {message}"))?;
     let options = SimOptions {
-        speed: args.speed,
-        rate: args.rate,
         seed: seeds.plant,
         mute_after,
         reboot_after,
         noise,
     };
-    let mut sim = Simulator::new(&problem, truth, &options, Instant::now())?;
+    let mut sim = simulator(
+        &problem,
+        truth,
+        args.speed,
+        args.rate,
+        &options,
+        Instant::now(),
+    )?;
     let mut bus = SocketCan::open(&args.iface).map_err(|e| e.to_string())?;
     let stop = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&stop);
