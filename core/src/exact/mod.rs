@@ -46,7 +46,7 @@
 //! Not here: the schedule of iterations and when a run stops
 //! ([`crate::identify`]).
 
-use crate::capacity::{MAX_ARMS, MAX_MODULES};
+use crate::capacity::{MAX_ARMS, MAX_CAPSULES, MAX_MODULES};
 use crate::collision::ScreenedWorld;
 use crate::collision::capsules_touch;
 use crate::kinematics::{Arm, JointMotions, JointVector, Model, PosedCapsule, Robot, Slot};
@@ -202,10 +202,24 @@ impl Still {
     /// Whether the candidates that `capsules` (posed links of the moving
     /// arm) may touch weigh at least [`NEAR_SHARE`] of them all: those whose
     /// capsules touch them, or, for those not pooled, whose box does.
+    ///
+    /// Capsule pairs whose boxes are apart are not tested: their bounding
+    /// spheres do not overlap (see [`Reach`]), so they do not touch.
     fn near(&self, capsules: &[PosedCapsule]) -> bool {
         let reach = Reach::of(capsules);
         if reach.apart(&self.around) {
             return false;
+        }
+        // The box of each moving capsule (a slice of an arm holds at most
+        // MAX_CAPSULES; any beyond are tested against every held one).
+        let mut each_reach: heapless::Vec<Reach, MAX_CAPSULES> = heapless::Vec::new();
+        for capsule in capsules {
+            if each_reach
+                .push(Reach::of(core::slice::from_ref(capsule)))
+                .is_err()
+            {
+                break;
+            }
         }
         let mut within = 0.0f32;
         for candidate in &self.each {
@@ -215,11 +229,13 @@ impl Still {
             let touches = match candidate.capsules {
                 Some((start, len)) => {
                     let (start, len) = (usize::from(start), usize::from(len));
-                    self.capsules
-                        .get(start..start + len)
-                        .unwrap_or_default()
-                        .iter()
-                        .any(|held| capsules.iter().any(|moving| capsules_touch(moving, held)))
+                    let held = self.capsules.get(start..start + len).unwrap_or_default();
+                    capsules.iter().enumerate().any(|(i, moving)| {
+                        each_reach
+                            .get(i)
+                            .is_none_or(|reach| !reach.apart(&candidate.reach))
+                            && held.iter().any(|held| capsules_touch(moving, held))
+                    })
                 }
                 None => true,
             };
@@ -986,6 +1002,7 @@ fn predict_path(
         world,
         arm,
         slices,
+        joints: slices.joints(bounds.robot, arm),
         q0,
         target,
         points,
@@ -1026,6 +1043,8 @@ struct Path<'a, 'w> {
     world: &'a ScreenedWorld<'w>,
     arm: usize,
     slices: &'a ArmSlices,
+    /// The joints the slices move (a bit each): the only motions computed.
+    joints: u32,
     q0: &'a JointVector,
     target: &'a JointVector,
     points: usize,
@@ -1042,8 +1061,16 @@ impl Path<'_, '_> {
         };
         let mut stack = ArmStack::with_capsule_margin(margin);
         for k in (1..=self.points).rev() {
+            // Slices are only ever marked as touching: once none is left to
+            // pose, none is at the later points.
+            if found
+                .iter()
+                .all(|c| matches!(c, Contact::Skip | Contact::Touches))
+            {
+                break;
+            }
             let q = self.q0.lerp(self.target, k as f32 / self.points as f32);
-            let motions = JointMotions::new(self.robot, &q);
+            let motions = JointMotions::of_joints(self.robot, &q, self.joints);
             stack.reset(mount);
             let mut previous = Slice::new();
             for (index, contact) in found.iter_mut().enumerate() {
@@ -1065,7 +1092,8 @@ impl Path<'_, '_> {
                 previous = slots;
                 if touches {
                     *contact = Contact::Touches;
-                } else if let Some(still) = still
+                } else if *contact != Contact::Near
+                    && let Some(still) = still
                     && still.near(&stack.capsules)
                 {
                     *contact = Contact::Near;

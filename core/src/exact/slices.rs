@@ -4,7 +4,7 @@
 
 use super::{MAX_SAMPLE, Slice};
 use crate::capacity::MAX_MODULES;
-use crate::kinematics::{Axis, Slot};
+use crate::kinematics::{Axis, Robot, Slot};
 
 /// Ends a slice shorter than [`MAX_MODULES`].
 const END: u8 = u8::MAX;
@@ -43,6 +43,20 @@ impl ArmSlices {
             *byte = slot.module << 2 | slot.axis as u8;
         }
         self.packed.push(packed).map_err(|_| ())
+    }
+
+    /// The joints that drive the slices of arm `arm` of `robot`, a bit
+    /// each (see [`Robot::joint_index`]).
+    pub(super) fn joints(&self, robot: &Robot, arm: usize) -> u32 {
+        let first = robot.arms().get(arm).map_or(0, |a| a.positions().start);
+        let mut joints = 0u32;
+        for index in 0..self.len() {
+            for (position, slot) in self.get(index).unwrap_or_default().iter().enumerate() {
+                let joint = robot.joint_index(first + position, slot);
+                joints |= 1u32.checked_shl(joint as u32).unwrap_or(0);
+            }
+        }
+        joints
     }
 
     /// Slice `index`, unpacked.

@@ -17,6 +17,15 @@ pub struct JointMotions {
 
 impl JointMotions {
     pub fn new(robot: &Robot, q: &JointVector) -> Self {
+        Self::of_joints(robot, q, u32::MAX)
+    }
+
+    /// The motions of the joints in the bit set `joints` (bit `i`: joint
+    /// `i`), the same as [`JointMotions::new`]'s; the others are left at
+    /// rest. For a caller that poses only some joints: each revolute one
+    /// costs a sine and a cosine.
+    pub fn of_joints(robot: &Robot, q: &JointVector, joints: u32) -> Self {
+        const { assert!(MAX_MODULES <= u32::BITS as usize) };
         let mut motions = JointMotions {
             q: *q,
             half_sin: [0.0; MAX_MODULES],
@@ -28,9 +37,16 @@ impl JointMotions {
             .iter_mut()
             .zip(motions.half_cos.iter_mut())
             .zip(motions.prismatic.iter_mut());
-        for ((module, ((sin, cos), prismatic)), value) in
-            robot.modules().iter().zip(terms).zip(q.as_slice())
+        for (joint, ((module, ((sin, cos), prismatic)), value)) in robot
+            .modules()
+            .iter()
+            .zip(terms)
+            .zip(q.as_slice())
+            .enumerate()
         {
+            if joints.checked_shr(joint as u32).unwrap_or(0) & 1 == 0 {
+                continue;
+            }
             match module.joint.kind {
                 JointKind::Revolute => (*sin, *cos) = libm::sincosf(value * 0.5),
                 JointKind::Prismatic => *prismatic = true,

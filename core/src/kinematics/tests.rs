@@ -375,3 +375,24 @@ fn models_and_axes() {
     assert_eq!(joint.clamp(f32::NAN), joint.lower);
     assert_eq!(joint.clamp(9.0), joint.upper);
 }
+
+#[test]
+fn motions_of_some_joints_are_those_of_all_and_the_rest_at_rest() {
+    let robot = testing::baxter_like();
+    let values: Vec<f32> = (0..robot.module_count())
+        .map(|i| 0.3 * i as f32 - 1.0)
+        .collect();
+    let q = q(&values);
+    let all = JointMotions::new(&robot, &q);
+    let some = JointMotions::of_joints(&robot, &q, 0b1010_0110);
+    for joint in 0..robot.module_count() {
+        for axis in Axis::ALL {
+            let motion = some.motion(joint, axis);
+            if 0b1010_0110u32 >> joint & 1 == 1 {
+                assert_eq!(motion, all.motion(joint, axis), "joint {joint}");
+            } else {
+                assert_eq!(motion, Pose::identity(), "joint {joint}");
+            }
+        }
+    }
+}
