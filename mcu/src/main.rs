@@ -8,8 +8,9 @@
 //! same robot behind joint modules on an in-memory `embedded-can` bus),
 //! `seed=S` (default 1: the same truth and seeds as trial 0 of `bodyschema
 //! simulate --seed S`), `iterations=N` (the iteration limit, default the
-//! config's), `tests_per_iteration=N` (default the config's) and
-//! `progress=1` (a line per test). The paper's strategy runs with the truth rule (the paper's
+//! config's), `tests_per_iteration=N` (default the config's),
+//! `proposals=N` and `sample=N` (the exact strategy's, default
+//! [`TARGET_EXACT`]) and `progress=1` (a line per test). The paper's strategy runs with the truth rule (the paper's
 //! Table II rule), the exact one with the confident rule, as `simulate`
 //! does by default.
 //!
@@ -84,6 +85,23 @@ use measure::Clock;
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
+/// The exact strategy's proposals and sample on the target: a test
+/// selection judges about `proposals × sample` candidate paths, 2 × 32 =
+/// 64 here, a 32nd of the host's 16 × 128 (`ExactParams::DEFAULT`), to fit
+/// the time budget of one selection (docs/embedded.md has the host's
+/// trials with these values). The rest of the config's exact parameters
+/// are kept.
+const TARGET_EXACT: TargetExact = TargetExact {
+    proposals: 2,
+    sample: 32,
+};
+
+#[derive(Clone, Copy, Debug)]
+struct TargetExact {
+    proposals: usize,
+    sample: usize,
+}
+
 /// Draws of a true model allowed before giving up on a start in
 /// collision (as `bodyschema simulate`).
 const TRUTH_ATTEMPTS: u32 = 100_000;
@@ -108,6 +126,9 @@ struct Request {
     robot: RobotName,
     seed: u64,
     iterations: Option<u32>,
+    /// The exact strategy's proposals and sample (default [`TARGET_EXACT`]).
+    proposals: Option<usize>,
+    sample: Option<usize>,
     tests_per_iteration: Option<u32>,
     /// Print a line per test.
     progress: bool,
@@ -130,6 +151,8 @@ fn parse(line: &str) -> Result<Request, &str> {
         robot: RobotName::Plant,
         seed: 1,
         iterations: None,
+        proposals: None,
+        sample: None,
         tests_per_iteration: None,
         progress: false,
         sizes: false,
@@ -151,6 +174,12 @@ fn parse(line: &str) -> Result<Request, &str> {
             ("progress", "1") => request.progress = true,
             ("sizes", "1") => request.sizes = true,
             ("seed", v) => request.seed = v.parse().map_err(|_| word)?,
+            ("proposals", v) => {
+                request.proposals = Some(v.parse().ok().filter(|&n| n > 0).ok_or(word)?)
+            }
+            ("sample", v) => {
+                request.sample = Some(v.parse().ok().filter(|&n| n > 0).ok_or(word)?)
+            }
             ("iterations", v) => {
                 request.iterations = Some(v.parse().ok().filter(|&n| n > 0).ok_or(word)?)
             }
@@ -262,6 +291,8 @@ fn identify<
         Strategy::Paper => StopRule::Truth,
         Strategy::Exact => StopRule::Confident,
     };
+    params.exact.proposals = request.proposals.unwrap_or(TARGET_EXACT.proposals);
+    params.exact.sample = request.sample.unwrap_or(TARGET_EXACT.sample);
     if let Some(iterations) = request.iterations {
         params.max_iterations = iterations;
     }
