@@ -10,9 +10,9 @@
 //! simulate --seed S`), `iterations=N` (the iteration limit, default the
 //! config's), `tests_per_iteration=N` (default the config's),
 //! `proposals=N` and `sample=N` (the exact strategy's, default
-//! [`TARGET_EXACT`]) and `progress=1` (a line per test). The paper's strategy runs with the truth rule (the paper's
-//! Table II rule), the exact one with the confident rule, as `simulate`
-//! does by default.
+//! [`TARGET_EXACT`]) and `progress=1` (a line per test). The paper's
+//! strategy runs with the truth rule (the paper's Table II rule), the
+//! exact one with the confident rule, as `simulate` does by default.
 //!
 //! The report is one line of `key=value` words (see `tests/mcu.sh`); a
 //! failure prints `error=...`, a panic `panic=...`, and both exit with
@@ -86,13 +86,13 @@ use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// The exact strategy's proposals and sample on the target: a test
-/// selection judges about `proposals × sample` candidate paths, 2 × 32 =
-/// 64 here, a 32nd of the host's 16 × 128 (`ExactParams::DEFAULT`), to fit
-/// the time budget of one selection (docs/embedded.md has the host's
-/// trials with these values). The rest of the config's exact parameters
-/// are kept.
+/// selection judges about `proposals × sample` candidate paths (at least
+/// one motion of each arm not yet identified), 1 × 32 here where the host
+/// judges 16 × 128 (`ExactParams::DEFAULT`), to fit the time budget of one
+/// selection (docs/embedded.md has the host's trials with these values).
+/// The rest of the config's exact parameters are kept.
 const TARGET_EXACT: TargetExact = TargetExact {
-    proposals: 2,
+    proposals: 1,
     sample: 32,
 };
 
