@@ -5,14 +5,18 @@
 # emulated time) and checks every run against the budgets:
 #   static RAM + peak stack <= 64 KiB, flash <= 128 KiB,
 #   one test selection <= 42 million instructions (250 ms at 168 MHz),
-#   runs of the default (exact) strategy end on the truth.
+#   whole runs of the default (exact) strategy end on the truth.
+# The budgets hold for the runs over the core's plant; the run over the
+# in-memory CAN bus (the simulated nodes are the test harness's) is
+# reported, and must succeed, but is not held to them.
 # Prints one line per run, writes the figures as a JSON list (--json FILE)
 # and exits non-zero when a run fails or a budget is exceeded.
 #
-# Run lengths (qemu runs a selection of the exact strategy in 10 to 60 s
-# on a loaded 2-core machine): each run stops at an iteration limit set
-# below; the memory figures hold for a whole run (the capacities are the
-# configs' own: the bank holds a whole paper run of max_iterations).
+# Run lengths: the exact strategy's runs go to the end (the confident
+# stop); the paper's stop at an iteration limit set below (a whole paper
+# run on order is up to 1,500 tests, hours of qemu), and so does the CAN
+# run. The memory figures hold for a whole run either way (the capacities
+# are the configs' own: the bank holds a whole paper run of max_iterations).
 #
 # The image is linked with 256 KiB of RAM (BODYSCHEMA_MCU_RAM_KIB) so that
 # a run over budget still reports what it needs; the budget is checked on
@@ -54,28 +58,47 @@ size_or_zero() {
 flash=$(( $(size_or_zero .vector_table) + $(size_or_zero .text) + $(size_or_zero .rodata) + $(size_or_zero .data) ))
 ram_static=$(( $(size_or_zero .data) + $(size_or_zero .bss) + $(size_or_zero .uninit) ))
 
-# problem strategy robot extra-words
+# problem strategy robot extra-words (none: the whole run)
 runs=(
-    "order exact plant iterations=1 tests_per_iteration=2"
+    "order exact plant"
     "order paper plant iterations=1"
-    "axes exact plant iterations=1 tests_per_iteration=3"
+    "axes exact plant"
     "axes paper plant iterations=3"
     "axes exact can iterations=1 tests_per_iteration=2"
 )
 
+# The runs, as many at once as there are cores (BODYSCHEMA_MCU_JOBS):
+# each log and exit status goes to a file, read in order below.
+logs=$(mktemp -d)
+trap 'rm -rf "$logs"' EXIT
+jobs_max=${BODYSCHEMA_MCU_JOBS:-$(nproc)}
+echo "== ${#runs[@]} runs under qemu-system-arm, $jobs_max at a time"
+for i in "${!runs[@]}"; do
+    read -r problem strategy robot extra <<<"${runs[$i]}"
+    words="problem=$problem strategy=$strategy robot=$robot seed=1 $extra"
+    while [ "$(jobs -rp | wc -l)" -ge "$jobs_max" ]; do wait -n || true; done
+    (
+        timeout "$RUN_TIMEOUT" qemu-system-arm -cpu cortex-m4 -machine mps2-an386 -nographic \
+            -icount shift=0 -semihosting-config enable=on,target=native \
+            -kernel "$elf" -append "$words" >"$logs/$i.log" 2>&1 && status=0 || status=$?
+        echo "$status" >"$logs/$i.status"
+    ) &
+done
+wait
+
 field() { sed -n "s/.* $1=\([^ ]*\).*/\1/p" <<<"$2"; }
 failed=0
+failures=0
 objects=()
-for run in "${runs[@]}"; do
-    read -r problem strategy robot extra <<<"$run"
-    words="problem=$problem strategy=$strategy robot=$robot seed=1 $extra"
-    log=$(timeout "$RUN_TIMEOUT" qemu-system-arm -cpu cortex-m4 -machine mps2-an386 -nographic \
-        -icount shift=0 -semihosting-config enable=on,target=native \
-        -kernel "$elf" -append "$words" 2>&1) && status=0 || status=$?
+for i in "${!runs[@]}"; do
+    read -r problem strategy robot extra <<<"${runs[$i]}"
+    log=$(cat "$logs/$i.log")
+    status=$(cat "$logs/$i.status")
     line=$(grep '^bodyschema-mcu: problem=' <<<"$log" || true)
     if [ -z "$line" ]; then
         echo "mcu: $problem $strategy $robot: FAILED (exit $status): $(grep -m1 'bodyschema-mcu\|qemu' <<<"$log" || echo 'no report')"
         failed=1
+        failures=$((failures + 1))
         objects+=("{\"problem\": \"$problem\", \"strategy\": \"$strategy\", \"robot\": \"$robot\", \"failed\": true}")
         continue
     fi
@@ -88,19 +111,24 @@ for run in "${runs[@]}"; do
     mean=$(field selection_instructions_mean "$line")
     ram=$(( ram_static + stack ))
     verdicts=()
-    [ "$ram" -le "$RAM_BUDGET" ] || verdicts+=("RAM over budget")
-    [ "$flash" -le "$FLASH_BUDGET" ] || verdicts+=("flash over budget")
-    [ "$selection" -le "$SELECTION_BUDGET" ] || verdicts+=("selection over budget")
-    [ "$strategy" != exact ] || [ "$truth" = true ] || verdicts+=("did not end on the truth")
+    if [ "$robot" = plant ]; then
+        [ "$ram" -le "$RAM_BUDGET" ] || verdicts+=("RAM over budget")
+        [ "$flash" -le "$FLASH_BUDGET" ] || verdicts+=("flash over budget")
+        [ "$selection" -le "$SELECTION_BUDGET" ] || verdicts+=("selection over budget")
+    fi
+    if [ "$strategy" = exact ] && [ -z "$extra" ]; then
+        [ "$truth" = true ] && [ "$reason" = Confident ] || verdicts+=("did not end on the truth")
+    fi
     [ "$status" -eq 0 ] || [ "$truth" = false ] || verdicts+=("exit status $status")
     ms=$(awk -v n="$selection" 'BEGIN { printf "%.0f", n / 168e3 }')
     verdict="ok"
     if [ ${#verdicts[@]} -gt 0 ]; then
         verdict="FAIL: $(IFS=,; echo "${verdicts[*]}")"
         failed=1
+        failures=$((failures + 1))
     fi
     echo "mcu: $problem $strategy $robot: tests $tests ($reason), truth $truth, RAM $ram_static static + $stack stack (build $stack_build) = $ram B, flash $flash B, selection max $selection instr (~${ms} ms at 168 MHz), mean $mean: $verdict"
-    objects+=("{\"problem\": \"$problem\", \"strategy\": \"$strategy\", \"robot\": \"$robot\", \"seed\": 1, \"run\": \"$extra\", \"reason\": \"$reason\", \"identified_truth\": $truth, \"tests\": $tests, \"ram_static_bytes\": $ram_static, \"stack_peak_bytes\": $stack, \"stack_build_bytes\": $stack_build, \"flash_bytes\": $flash, \"selection_instructions\": $selection, \"selection_instructions_mean\": $mean, \"identified\": \"$(field identified "$line")\", \"truth\": \"$(field truth "$line")\"}")
+    objects+=("{\"problem\": \"$problem\", \"strategy\": \"$strategy\", \"robot\": \"$robot\", \"seed\": 1, \"run\": \"${extra:-whole}\", \"reason\": \"$reason\", \"identified_truth\": $truth, \"tests\": $tests, \"ram_static_bytes\": $ram_static, \"stack_peak_bytes\": $stack, \"stack_build_bytes\": $stack_build, \"flash_bytes\": $flash, \"selection_instructions\": $selection, \"selection_instructions_mean\": $mean, \"identified\": \"$(field identified "$line")\", \"truth\": \"$(field truth "$line")\"}")
 done
 
 if [ -n "$json" ]; then
@@ -115,4 +143,5 @@ if [ -n "$json" ]; then
     } >"$json"
     echo "mcu: figures written to $json"
 fi
+echo "mcu: $(( ${#runs[@]} - failures )) passed, $failures failed"
 exit "$failed"
