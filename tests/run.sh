@@ -16,7 +16,7 @@ echo "== cargo test --workspace"
 cargo test --workspace
 if ip link show vcan0 >/dev/null 2>&1; then
     echo "== the in-process vcan0 test (vcan0 exists here)"
-    cargo test -p bodyschema-tests --test vcan -- --ignored
+    cargo test -p bodyschema-tests --test integration -- --ignored vcan::
 fi
 
 echo "== core for thumbv7em-none-eabihf"

@@ -12,9 +12,10 @@ set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
 started=$(date +%s%N)
-# The test profile, as `cargo test` builds the libraries: after the
-# workspace tests only the two binaries are compiled and linked.
-"${CARGO:-cargo}" build --profile test --quiet -p bodyschema --bins
+# The test profile and the package and target selection of `cargo test
+# --workspace` (so its features too): after the workspace tests only the
+# two binaries are compiled and linked.
+"${CARGO:-cargo}" build --profile test --quiet --workspace --tests --bins
 built=$(date +%s%N)
 env_file=$(mktemp)
 trap 'rm -f "$env_file"' EXIT
