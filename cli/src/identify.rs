@@ -219,6 +219,7 @@ fn drive(problem: &Problem, args: &Args, bus: Box<dyn Bus>) -> Result<IdentifyRe
             speed_fraction: args.speed_fraction,
             discovery_timeout: args.discovery_timeout,
             reply_timeout: args.reply_timeout,
+            retry_interval: None,
         },
         seed: args.seed,
         interrupt,

@@ -291,6 +291,43 @@ pub fn options() -> IdentifyOptions {
     }
 }
 
+/// How long a thread of a loopback run may go unscheduled on a busy
+/// machine without failing a test that is not about timeouts: the host's
+/// reply and heartbeat timeouts and the modules' watchdog of
+/// [`patient`] and [`patient_options`]. The configs' 100 ms were not
+/// enough under a load average of 9 on 2 cores.
+pub const PATIENCE: Duration = Duration::from_secs(3);
+
+/// The robot seconds that last `wall` at the test speed.
+fn robot_seconds(wall: Duration) -> f64 {
+    wall.as_secs_f64() * SPEED
+}
+
+/// `problem` with the reply timeout, the heartbeat timeout and the
+/// watchdog at [`PATIENCE`] (wall-clock time, at the test speed), for the
+/// host and the simulator alike. A reply that never comes still fails the
+/// run, after [`PATIENCE`].
+pub fn patient(mut problem: Problem) -> Problem {
+    let patience = robot_seconds(PATIENCE);
+    problem.bus.reply_timeout = patience;
+    problem.bus.heartbeat_timeout = patience;
+    problem.bus.watchdog = patience;
+    problem
+}
+
+/// [`options`] for a [`patient`] problem: an unanswered tick is repeated
+/// as soon as with the configs' 100 ms reply timeout (every 25 ms), so a
+/// lost frame costs no more than there.
+pub fn patient_options() -> IdentifyOptions {
+    IdentifyOptions {
+        overrides: bodyschema_host::robot::BusOverrides {
+            retry_interval: Some(robot_seconds(Duration::from_millis(25))),
+            ..Default::default()
+        },
+        ..options()
+    }
+}
+
 /// One host ↔ simulator run on a fresh loopback bus.
 #[derive(Debug)]
 pub struct LoopbackRun {

@@ -10,7 +10,7 @@ use bodyschema_host::robot::{BusOverrides, DriverConfig};
 use bodyschema_host::simulate::NoiseOverride;
 use bodyschema_sim::SimOptions;
 use bodyschema_tests::refused;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 #[test]
 fn trial_counts_out_of_range_name_the_flag_and_the_bound() {
@@ -100,6 +100,30 @@ fn overrides_out_of_range_blame_the_flag() {
     };
     let message = DriverConfig::new(&problem, SpeedFactor::REAL_TIME, &overrides).unwrap_err();
     assert!(message.starts_with("--reply-timeout -1: "), "{message}");
+}
+
+#[test]
+fn the_retry_interval_is_a_quarter_of_the_reply_timeout_unless_given() {
+    let problem = Problem::load("embedded:arm4-order.toml").unwrap();
+    let speed = SpeedFactor::new(1000.0).unwrap();
+    let config = DriverConfig::new(&problem, speed, &BusOverrides::default()).unwrap();
+    assert_eq!(config.reply_timeout, Duration::from_millis(100));
+    assert_eq!(config.retry_interval, Duration::from_millis(25));
+    let given = |seconds| BusOverrides {
+        retry_interval: Some(seconds),
+        ..BusOverrides::default()
+    };
+    let config = DriverConfig::new(&problem, speed, &given(10.0)).unwrap();
+    assert_eq!(config.retry_interval, Duration::from_millis(10));
+    let config = DriverConfig::new(&problem, speed, &given(1e6)).unwrap();
+    assert_eq!(
+        config.retry_interval, config.reply_timeout,
+        "at most the timeout"
+    );
+    for bad in [0.0, -1.0, f64::NAN] {
+        let message = DriverConfig::new(&problem, speed, &given(bad)).unwrap_err();
+        assert!(message.starts_with("retry interval "), "{message}");
+    }
 }
 
 #[test]

@@ -17,7 +17,9 @@ use bodyschema_host::config::Problem;
 use bodyschema_host::log::{CandumpWriter, LogEntry, parse_log};
 use bodyschema_host::robot::{DriverError, IdentifyOptions, IdentifyReport, identify};
 use bodyschema_sim::{SimOptions, SimReport};
-use bodyschema_tests::{Rig, SharedBuffer, options, problem, seeded_truth, sim_options};
+use bodyschema_tests::{
+    Rig, SharedBuffer, options, patient, patient_options, problem, seeded_truth, sim_options,
+};
 use std::collections::BTreeSet;
 use std::time::Duration;
 
@@ -36,11 +38,22 @@ fn run(
     host_faults: Faults,
     sim_faults: Faults,
 ) -> FaultyRun {
+    run_with(problem, truth, sim, (host_faults, sim_faults), options())
+}
+
+/// The same with `options` for the host.
+fn run_with(
+    problem: &Problem,
+    truth: Model,
+    sim: &SimOptions,
+    (host_faults, sim_faults): (Faults, Faults),
+    options: IdentifyOptions,
+) -> FaultyRun {
     let rig = Rig::with_faults(problem, truth, sim, Some(sim_faults));
     let buffer = SharedBuffer::default();
     let options = IdentifyOptions {
         log: Some(CandumpWriter::new(Box::new(buffer.clone()), "loopback")),
-        ..options()
+        ..options
     };
     let result = identify(problem, rig.faulty_host(host_faults), options);
     // Long enough for a watchdog to trip where no emergency stop came.
@@ -100,15 +113,17 @@ fn assert_every_module_stopped(sim: &SimReport) {
     }
 }
 
+/// With `patient` timeouts: the repeats of the configs' timeout, but a
+/// descheduled thread does not end the run.
 fn one_percent_loss_both_ways(name: &str) {
-    let problem = problem(name);
+    let problem = patient(problem(name));
     let truth = seeded_truth(&problem, 1);
-    let run = run(
+    let run = run_with(
         &problem,
         truth,
         &sim_options(1),
-        lossy(11, 0.01),
-        lossy(12, 0.01),
+        (lossy(11, 0.01), lossy(12, 0.01)),
+        patient_options(),
     );
     let report = run.result.unwrap_or_else(|e| panic!("{name}: {e}"));
     let stats = &report.session.stats;

@@ -1,17 +1,23 @@
 //! Host ↔ simulator over the in-process loopback bus: `identify` finds the
-//! simulator's true model, deterministically.
+//! simulator's true model, deterministically. The timeouts are
+//! `patient`: these runs are about the result, not about timing, and a
+//! busy machine deschedules a thread for longer than the configs' 100 ms.
 
 use bodyschema_core::identify::Strategy;
 use bodyschema_core::kinematics::Model;
 use bodyschema_core::space::ModelSpace;
 use bodyschema_host::config::Problem;
-use bodyschema_host::robot::IdentifyReport;
-use bodyschema_tests::{options, problem, run_loopback, seeded_truth, sim_options};
+use bodyschema_host::robot::{DriverConfig, IdentifyReport};
+use bodyschema_tests::{
+    PATIENCE, patient, patient_options, problem, run_loopback, seeded_truth, sim_options,
+};
+use std::time::Duration;
 
 #[allow(clippy::panic, reason = "a test helper: a panic fails its test")]
 fn identify_seeded(problem: &Problem, seed: u64) -> (Model, IdentifyReport) {
     let truth = seeded_truth(problem, seed);
-    let run = run_loopback(problem, truth, &sim_options(seed), options());
+    let problem = &patient(problem.clone());
+    let run = run_loopback(problem, truth, &sim_options(seed), patient_options());
     let report = run.result.unwrap_or_else(|e| panic!("identify: {e}"));
     println!(
         "{}: truth {truth}, model {}, {} tests, {} collisions, confident {}, {:.2} s, \
@@ -32,6 +38,17 @@ fn identify_seeded(problem: &Problem, seed: u64) -> (Model, IdentifyReport) {
     assert!(run.sim.nodes.iter().all(|n| n.record.emergency_stops == 0));
     assert!(run.sim.nodes.iter().all(|n| n.record.out_of_limits == 0));
     (truth, report)
+}
+
+/// What `patient` sets is what the driver and the simulator run with.
+#[test]
+fn patient_runs_wait_patience_and_repeat_every_25_ms() {
+    let problem = patient(problem("baxter-order.toml"));
+    let options = patient_options();
+    let config = DriverConfig::new(&problem, options.speed, &options.overrides).unwrap();
+    assert_eq!(config.reply_timeout, PATIENCE);
+    assert_eq!(config.heartbeat_timeout, PATIENCE);
+    assert_eq!(config.retry_interval, Duration::from_millis(25));
 }
 
 #[test]

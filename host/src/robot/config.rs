@@ -1,6 +1,7 @@
 //! What the robot driver needs to know, from a problem file's `[bus]`
 //! section, its robot, and command-line overrides.
 
+use super::driver::RETRIES;
 use crate::bus::timing::{Floor, SpeedFactor};
 use crate::config::Problem;
 use bodyschema_core::wire::{self, ModuleKind, NodeId};
@@ -23,13 +24,19 @@ pub struct ModuleSpec {
     pub speed_limit: u16,
 }
 
-/// Command-line overrides of the `[bus]` section.
+/// Command-line overrides of the `[bus]` section, and the retry interval.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct BusOverrides {
     pub control_rate: Option<f64>,
     pub speed_fraction: Option<f64>,
     pub discovery_timeout: Option<f64>,
     pub reply_timeout: Option<f64>,
+    /// Seconds between the repeats of an unanswered tick or info request,
+    /// at most the reply timeout; no flag sets it [default: the reply
+    /// timeout over `RETRIES + 1`]. A reply timeout long against the
+    /// scheduling of a busy machine with repeats as quick as the default
+    /// ones (the loopback tests).
+    pub retry_interval: Option<f64>,
 }
 
 /// Everything the driver's state machine is configured with.
@@ -45,6 +52,8 @@ pub struct DriverConfig {
     /// Wall time between hold ticks while the identifier computes.
     pub keepalive_wall: Duration,
     pub reply_timeout: Duration,
+    /// Wall time between the repeats of an unanswered tick or info request.
+    pub retry_interval: Duration,
     pub heartbeat_timeout: Duration,
     /// Wall-clock, not scaled.
     pub discovery_timeout: Duration,
@@ -136,13 +145,26 @@ impl DriverConfig {
         }
         let period = 1.0 / bus.control_rate;
         let heartbeat = f64::from(wire::HEARTBEAT_PERIOD_MS) / 1000.0;
+        let reply_timeout = speed.wall(bus.reply_timeout, Floor::Timeout);
+        let retry_interval = match overrides.retry_interval {
+            None => reply_timeout / (RETRIES + 1),
+            Some(seconds) if seconds.is_finite() && seconds > 0.0 => {
+                speed.wall(seconds, Floor::Keepalive).min(reply_timeout)
+            }
+            Some(seconds) => {
+                return Err(format!(
+                    "retry interval {seconds}: expected a positive number of seconds"
+                ));
+            }
+        };
         Ok(DriverConfig {
             modules,
             period,
             speed,
             tick_wall: speed.wall(period, Floor::None),
             keepalive_wall: speed.wall(period, Floor::Keepalive),
-            reply_timeout: speed.wall(bus.reply_timeout, Floor::Timeout),
+            reply_timeout,
+            retry_interval,
             heartbeat_timeout: speed.wall(bus.heartbeat_timeout, Floor::Timeout),
             discovery_timeout: Duration::from_secs_f64(bus.discovery_timeout),
             discovery_grace: speed

@@ -84,7 +84,7 @@ impl Driver {
 
     /// How long a tick or the info request waits before it is repeated.
     pub(super) fn retry_interval(&self) -> Duration {
-        self.cfg.reply_timeout / (RETRIES + 1)
+        self.cfg.retry_interval
     }
 
     pub(super) fn poll_query(

@@ -39,6 +39,7 @@ fn config() -> DriverConfig {
         tick_wall: Duration::from_millis(10),
         keepalive_wall: Duration::from_millis(10),
         reply_timeout: Duration::from_millis(50),
+        retry_interval: Duration::from_millis(50) / (RETRIES + 1),
         heartbeat_timeout: Duration::from_millis(300),
         discovery_timeout: Duration::from_secs(1),
         discovery_grace: Duration::from_millis(150),
