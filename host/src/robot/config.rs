@@ -31,11 +31,11 @@ pub struct BusOverrides {
     pub speed_fraction: Option<f64>,
     pub discovery_timeout: Option<f64>,
     pub reply_timeout: Option<f64>,
-    /// Seconds between the repeats of an unanswered tick or info request,
-    /// at most the reply timeout; no flag sets it [default: the reply
-    /// timeout over `RETRIES + 1`]. A reply timeout long against the
-    /// scheduling of a busy machine with repeats as quick as the default
-    /// ones (the loopback tests).
+    /// Robot seconds between the repeats of an unanswered tick or info
+    /// request, at most the reply timeout; no flag sets it [default: the
+    /// reply timeout / (`RETRIES` + 1)]. Lets the loopback tests wait long
+    /// for a reply (a busy machine's scheduling) and still repeat a lost
+    /// frame as soon as by default.
     pub retry_interval: Option<f64>,
 }
 
