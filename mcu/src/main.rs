@@ -177,9 +177,7 @@ fn parse(line: &str) -> Result<Request, &str> {
             ("proposals", v) => {
                 request.proposals = Some(v.parse().ok().filter(|&n| n > 0).ok_or(word)?)
             }
-            ("sample", v) => {
-                request.sample = Some(v.parse().ok().filter(|&n| n > 0).ok_or(word)?)
-            }
+            ("sample", v) => request.sample = Some(v.parse().ok().filter(|&n| n > 0).ok_or(word)?),
             ("iterations", v) => {
                 request.iterations = Some(v.parse().ok().filter(|&n| n > 0).ok_or(word)?)
             }
