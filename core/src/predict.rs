@@ -134,7 +134,10 @@ pub(crate) struct ArmStack {
     valid: usize,
     /// The position at which the posed prefix touched something.
     touched: Option<usize>,
-    /// How the margin of the robot's capsules is graded along the arm.
+    /// Added to every capsule's radius as it is posed, the radius kept at
+    /// zero or more.
+    margin: Option<Real>,
+    /// How that margin is graded along the arm.
     graded: Option<GradedMargin>,
     /// `levers[p]`: how far joint `p` is from the arm's first joint at
     /// most (the link offsets before it); with `graded` only.
@@ -152,17 +155,22 @@ impl ArmStack {
             capsules: heapless::Vec::new(),
             valid: 0,
             touched: None,
+            margin: None,
             graded: None,
             levers: [0.0; MAX_MODULES + 1],
             variances: [0.0; MAX_MODULES + 1],
         }
     }
 
-    /// Tests the links of one arm with a margin graded by the joints their
-    /// pose depends on; see [`GradedMargin`].
-    pub(crate) fn with_graded_margin(mut self, graded: GradedMargin) -> Self {
-        self.graded = Some(graded);
-        self
+    /// Poses the capsules grown by `graded.margin` (shrunk when negative,
+    /// down to a radius of zero), and tests them with that margin graded
+    /// along the arm (see [`GradedMargin`]).
+    pub(crate) fn with_graded_margin(graded: GradedMargin) -> Self {
+        ArmStack {
+            margin: Some(graded.margin),
+            graded: Some(graded),
+            ..ArmStack::new()
+        }
     }
 
     pub(crate) fn reset(&mut self, mount: Pose) {
@@ -218,7 +226,10 @@ impl ArmStack {
                         .link
                         .capsules
                         .iter()
-                        .map(|c| c.a.coords.norm().max(c.b.coords.norm()) + c.radius)
+                        .map(|c| {
+                            c.a.coords.norm().max(c.b.coords.norm())
+                                + (c.radius + graded.margin).max(0.0)
+                        })
                         .fold(0.0f32, f32::max);
                     let accuracy = robot.module(joint).map_or(0.0, |m| m.joint.accuracy);
                     let step = graded.half_steps.get(joint).copied().unwrap_or(0.0);
@@ -238,7 +249,10 @@ impl ArmStack {
                     0
                 };
                 for capsule in &module.link.capsules {
-                    let capsule = capsule.transformed(&frame);
+                    let mut capsule = capsule.transformed(&frame);
+                    if let Some(margin) = self.margin {
+                        capsule.radius = (capsule.radius + margin).max(0.0);
+                    }
                     let posed = PosedCapsule {
                         bound: capsule.bounding_sphere(),
                         capsule,

@@ -58,13 +58,19 @@ pub fn seeded_truth(problem: &Problem, seed: u64) -> Model {
     }
 }
 
-/// The simulator's options `bodyschema-sim --seed SEED --speed 1000` uses.
+/// The simulator's options `bodyschema-sim --seed SEED` uses.
 pub fn sim_options(seed: u64) -> SimOptions {
     SimOptions {
-        speed: speed(),
-        rate: None,
         seed: TrialSeeds::new(seed, 0).plant,
         ..SimOptions::default()
+    }
+}
+
+/// The simulator of `problem` as `bodyschema-sim --speed 1000` runs it.
+pub fn simulator(problem: &Problem, truth: Model, options: &SimOptions) -> Simulator {
+    match bodyschema::modules::simulator(problem, truth, speed(), None, options, Instant::now()) {
+        Ok(sim) => sim,
+        Err(e) => panic!("{e}"),
     }
 }
 
@@ -108,17 +114,14 @@ impl Rig {
     ) -> Rig {
         let bus = LoopbackBus::new();
         let stop = Arc::new(AtomicBool::new(false));
-        let mut sim = match Simulator::new(problem, truth, options, Instant::now()) {
-            Ok(sim) => sim,
-            Err(e) => panic!("{e}"),
-        };
+        let mut sim = simulator(problem, truth, options);
         let mut endpoint = match faults {
             Some(faults) => bus.faulty_endpoint("loopback", faults),
             None => bus.endpoint("loopback"),
         };
         let flag = Arc::clone(&stop);
         let handle = std::thread::spawn(move || {
-            if let Err(e) = bodyschema_sim::run(&mut endpoint, &mut sim, &flag) {
+            if let Err(e) = bodyschema::modules::run(&mut endpoint, &mut sim, &flag) {
                 panic!("simulator: {e}");
             }
             sim.report()
@@ -285,6 +288,43 @@ pub fn options() -> IdentifyOptions {
     IdentifyOptions {
         speed: speed(),
         ..IdentifyOptions::default()
+    }
+}
+
+/// How long a thread of a loopback run may go unscheduled on a busy
+/// machine without failing a test that is not about timeouts: the host's
+/// reply and heartbeat timeouts and the modules' watchdog of
+/// [`patient`] and [`patient_options`]. The configs' 100 ms were not
+/// enough under a load average of 9 on 2 cores.
+pub const PATIENCE: Duration = Duration::from_secs(3);
+
+/// The robot seconds that last `wall` at the test speed.
+fn robot_seconds(wall: Duration) -> f64 {
+    wall.as_secs_f64() * SPEED
+}
+
+/// `problem` with the reply timeout, the heartbeat timeout and the
+/// watchdog at [`PATIENCE`] (wall-clock time, at the test speed), for the
+/// host and the simulator alike. A reply that never comes still fails the
+/// run, after [`PATIENCE`].
+pub fn patient(mut problem: Problem) -> Problem {
+    let patience = robot_seconds(PATIENCE);
+    problem.bus.reply_timeout = patience;
+    problem.bus.heartbeat_timeout = patience;
+    problem.bus.watchdog = patience;
+    problem
+}
+
+/// [`options`] for a [`patient`] problem: an unanswered tick is repeated
+/// as soon as with the configs' 100 ms reply timeout (every 25 ms), so a
+/// lost frame costs no more than there.
+pub fn patient_options() -> IdentifyOptions {
+    IdentifyOptions {
+        overrides: bodyschema_host::robot::BusOverrides {
+            retry_interval: Some(robot_seconds(Duration::from_millis(25))),
+            ..Default::default()
+        },
+        ..options()
     }
 }
 

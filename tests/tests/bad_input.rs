@@ -3,13 +3,14 @@
 //! written, overrides out of range, `bodyschema-sim --rate 0`, collision
 //! sensor error rates that are not probabilities.
 
+use bodyschema::modules::{parse_truth, simulator};
 use bodyschema_host::bus::timing::SpeedFactor;
 use bodyschema_host::config::Problem;
 use bodyschema_host::robot::{BusOverrides, DriverConfig};
 use bodyschema_host::simulate::NoiseOverride;
-use bodyschema_sim::{SimOptions, Simulator, parse_truth};
+use bodyschema_sim::SimOptions;
 use bodyschema_tests::refused;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 #[test]
 fn trial_counts_out_of_range_name_the_flag_and_the_bound() {
@@ -102,15 +103,43 @@ fn overrides_out_of_range_blame_the_flag() {
 }
 
 #[test]
+fn the_retry_interval_is_a_quarter_of_the_reply_timeout_unless_given() {
+    let problem = Problem::load("embedded:arm4-order.toml").unwrap();
+    let speed = SpeedFactor::new(1000.0).unwrap();
+    let config = DriverConfig::new(&problem, speed, &BusOverrides::default()).unwrap();
+    assert_eq!(config.reply_timeout, Duration::from_millis(100));
+    assert_eq!(config.retry_interval, Duration::from_millis(25));
+    let given = |seconds| BusOverrides {
+        retry_interval: Some(seconds),
+        ..BusOverrides::default()
+    };
+    let config = DriverConfig::new(&problem, speed, &given(10.0)).unwrap();
+    assert_eq!(config.retry_interval, Duration::from_millis(10));
+    let config = DriverConfig::new(&problem, speed, &given(1e6)).unwrap();
+    assert_eq!(
+        config.retry_interval, config.reply_timeout,
+        "at most the timeout"
+    );
+    for bad in [0.0, -1.0, f64::NAN] {
+        let message = DriverConfig::new(&problem, speed, &given(bad)).unwrap_err();
+        assert!(message.starts_with("retry interval "), "{message}");
+    }
+}
+
+#[test]
 fn the_simulators_rate_flag_is_blamed_for_its_own_value() {
     let problem = Problem::load("embedded:arm4-order.toml").unwrap();
     let truth = parse_truth(&problem, "0z 1z 2z 3z").unwrap();
     for rate in [0.0, -5.0, f64::NAN, 1e9] {
-        let options = SimOptions {
-            rate: Some(rate),
-            ..SimOptions::default()
-        };
-        let message = Simulator::new(&problem, truth, &options, Instant::now()).unwrap_err();
+        let message = simulator(
+            &problem,
+            truth,
+            SpeedFactor::REAL_TIME,
+            Some(rate),
+            &SimOptions::default(),
+            Instant::now(),
+        )
+        .unwrap_err();
         assert!(
             message.starts_with(&format!("--rate {rate}: expected a rate in (0, 10000] Hz")),
             "{message}"

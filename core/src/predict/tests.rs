@@ -256,18 +256,28 @@ fn apart_reaches_have_no_overlapping_bounds() {
 }
 
 /// Whether the one arm of `robot`, posed at `values` as its nominal model,
-/// touches itself, its links tested with `graded` margins when given.
+/// touches itself; with `graded`, its capsules grown by that margin graded
+/// along the arm.
 fn arm_touches(robot: &Robot, values: &[f32], graded: Option<GradedMargin>) -> bool {
     let world = World::new(&[]).unwrap();
     let screened = ScreenedWorld::new(&world);
     let model = Model::nominal(robot);
     let motions = JointMotions::new(robot, &testing::q(values));
     let mut stack = match graded {
-        Some(graded) => ArmStack::new().with_graded_margin(graded),
+        Some(graded) => ArmStack::with_graded_margin(graded),
         None => ArmStack::new(),
     };
     stack.reset(robot.arms()[0].mount);
     stack.advance(robot, &screened, 0, model.slots(), 0, &motions)
+}
+
+/// `margin` on every pair and link: steps so large between checked points
+/// that the graded margin is the whole one everywhere.
+fn whole(margin: f32) -> Option<GradedMargin> {
+    Some(GradedMargin {
+        margin,
+        half_steps: [10.0; MAX_MODULES],
+    })
 }
 
 /// The smallest margin, to a tenth of a millimetre, at which `robot` at
@@ -277,7 +287,7 @@ fn margin_at_contact(robot: &Robot, values: &[f32], grow: bool) -> f32 {
     let (mut below, mut above) = (0.0f32, 0.2f32);
     while above - below > 1e-4 {
         let mid = 0.5 * (below + above);
-        if arm_touches(&robot.with_capsule_margin(sign * mid), values, None) == grow {
+        if arm_touches(robot, values, whole(sign * mid)) == grow {
             above = mid;
         } else {
             below = mid;
@@ -306,14 +316,13 @@ fn links_few_joints_apart_meet_with_the_error_of_the_joints_between() {
     let gap = 2.0 * margin_at_contact(&robot, &fold, true);
     assert!(gap > 0.015 && gap < 0.03, "premise: a gap of {gap}");
     let margin = 0.6 * gap;
-    let grown = robot.with_capsule_margin(margin);
     let graded = |margin, half_steps| Some(GradedMargin { margin, half_steps });
     assert!(
-        arm_touches(&grown, &fold, None),
+        arm_touches(&robot, &fold, whole(margin)),
         "the whole margin: 1.2 gaps"
     );
     assert!(
-        !arm_touches(&grown, &fold, graded(margin, still)),
+        !arm_touches(&robot, &fold, graded(margin, still)),
         "graded: about 6 mm"
     );
     // Large steps of joints 1 and 2 between checked points bring the pair's
@@ -321,16 +330,15 @@ fn links_few_joints_apart_meet_with_the_error_of_the_joints_between() {
     let mut moving = still;
     moving[1] = 0.05;
     moving[2] = 0.05;
-    assert!(arm_touches(&grown, &fold, graded(margin, moving)));
+    assert!(arm_touches(&robot, &fold, graded(margin, moving)));
     // Shrunk, a pair needs to overlap by its graded margin only.
     let overlap = [0.0, 2.9, 0.0];
     let depth = 2.0 * margin_at_contact(&robot, &overlap, false);
     assert!(depth > 0.015 && depth < 0.05, "premise: a depth of {depth}");
     let margin = 0.6 * depth;
-    let shrunk = robot.with_capsule_margin(-margin);
     assert!(
-        !arm_touches(&shrunk, &overlap, None),
+        !arm_touches(&robot, &overlap, whole(-margin)),
         "the whole margin: 1.2 depths"
     );
-    assert!(arm_touches(&shrunk, &overlap, graded(-margin, still)));
+    assert!(arm_touches(&robot, &overlap, graded(-margin, still)));
 }
