@@ -248,6 +248,9 @@ impl ArmStack {
                 } else {
                     0
                 };
+                let world_change = self
+                    .graded
+                    .map(|graded| graded.world_change(self, position, extent));
                 for capsule in &module.link.capsules {
                     let mut capsule = capsule.transformed(&frame);
                     if let Some(margin) = self.margin {
@@ -260,14 +263,22 @@ impl ArmStack {
                         position: position as u8,
                     };
                     let earlier = self.capsules.get(..far).unwrap_or_default();
-                    let against_world = match &self.graded {
-                        Some(graded) => {
-                            with_radius_change(&posed, graded.world_change(self, position, extent))
-                        }
+                    let against_world = match world_change {
+                        Some(change) => with_radius_change(&posed, change),
                         None => posed,
                     };
                     let touches_earlier = |a: &PosedCapsule| match &self.graded {
                         Some(graded) => {
+                            // The graded margin adds at most twice a negative
+                            // margin to the radii: spheres apart by more do
+                            // not touch, and their margin is not needed.
+                            let widest = 2.0 * (-graded.margin).max(0.0);
+                            let reach = a.bound.radius + posed.bound.radius + widest;
+                            if nalgebra::distance_squared(&a.bound.center, &posed.bound.center)
+                                > reach * reach
+                            {
+                                return false;
+                            }
                             let earlier = usize::from(a.position);
                             let extra = graded.pair_change(self, earlier, position, extent);
                             capsules_touch_within(a, &posed, extra)

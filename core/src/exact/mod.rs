@@ -755,26 +755,30 @@ impl<const E: usize> Exact<E> {
                 };
                 // Where the motion leaves the arm: a candidate whose links end
                 // within the contact margin of something is uncertain for
-                // every motion from there.
-                let ends = end_verdicts.get_mut(..slices.len()).unwrap_or_default();
-                predict_path(
-                    &bounds,
-                    &screened,
-                    arm,
-                    &slices,
-                    &target,
-                    &target,
-                    1.0,
-                    still.as_ref(),
-                    ends,
-                );
-                let clear: f32 = sample
-                    .iter()
-                    .zip(ends.iter())
-                    .filter(|(_, v)| **v == Verdict::Free)
-                    .map(|(&(_, level), _)| self.weight(level))
-                    .sum();
-                let clear = if total > 0.0 { clear / total } else { 0.0 };
+                // every motion from there. Needed for an informative motion,
+                // and for the escape until one is found.
+                let mut clear = 0.0;
+                if total > 0.0 && (gain > 0.0 || best.gain <= 0.0) {
+                    let ends = end_verdicts.get_mut(..slices.len()).unwrap_or_default();
+                    predict_path(
+                        &bounds,
+                        &screened,
+                        arm,
+                        &slices,
+                        &target,
+                        &target,
+                        1.0,
+                        still.as_ref(),
+                        ends,
+                    );
+                    let weight: f32 = sample
+                        .iter()
+                        .zip(ends.iter())
+                        .filter(|(_, v)| **v == Verdict::Free)
+                        .map(|(&(_, level), _)| self.weight(level))
+                        .sum();
+                    clear = weight / total;
+                }
                 let gain = gain * (0.5 + 0.5 * clear);
                 // Until a motion is informative: the escape, ranked by the
                 // share of candidates that predict the path free of contact
