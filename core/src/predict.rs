@@ -199,6 +199,24 @@ impl ArmStack {
         shared: usize,
         motions: &JointMotions,
     ) -> bool {
+        // One copy of the loop each, so that the plain one pays nothing for
+        // the graded margin.
+        if self.graded.is_some() {
+            self.advance_with::<true>(robot, world, arm, slots, shared, motions)
+        } else {
+            self.advance_with::<false>(robot, world, arm, slots, shared, motions)
+        }
+    }
+
+    fn advance_with<const GRADED: bool>(
+        &mut self,
+        robot: &Robot,
+        world: &ScreenedWorld<'_>,
+        arm: u8,
+        slots: &[Slot],
+        shared: usize,
+        motions: &JointMotions,
+    ) -> bool {
         if self.touched.is_some_and(|at| at < shared) {
             return true;
         }
@@ -221,7 +239,7 @@ impl ArmStack {
                 frame *= motions.motion(joint, slot.axis);
                 // How far the link reaches from its joint (graded margins only).
                 let mut extent = 0.0;
-                if let Some(graded) = &self.graded {
+                if GRADED && let Some(graded) = &self.graded {
                     extent = module
                         .link
                         .capsules
@@ -248,9 +266,10 @@ impl ArmStack {
                 } else {
                     0
                 };
-                let world_change = self
-                    .graded
-                    .map(|graded| graded.world_change(self, position, extent));
+                let world_change = match self.graded {
+                    Some(graded) if GRADED => Some(graded.world_change(self, position, extent)),
+                    _ => None,
+                };
                 for capsule in &module.link.capsules {
                     let mut capsule = capsule.transformed(&frame);
                     if let Some(margin) = self.margin {
@@ -268,7 +287,7 @@ impl ArmStack {
                         None => posed,
                     };
                     let touches_earlier = |a: &PosedCapsule| match &self.graded {
-                        Some(graded) => {
+                        Some(graded) if GRADED => {
                             // The graded margin adds at most twice a negative
                             // margin to the radii: spheres apart by more do
                             // not touch, and their margin is not needed.
@@ -283,7 +302,7 @@ impl ArmStack {
                             let extra = graded.pair_change(self, earlier, position, extent);
                             capsules_touch_within(a, &posed, extra)
                         }
-                        None => capsules_touch(a, &posed),
+                        _ => capsules_touch(a, &posed),
                     };
                     if world.touches(&against_world) || earlier.iter().any(touches_earlier) {
                         self.touched = Some(position);
