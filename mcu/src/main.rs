@@ -87,13 +87,13 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 
 /// The exact strategy's proposals and sample on the target: a test
 /// selection judges about `proposals × sample` candidate paths (at least
-/// one motion of each arm not yet identified), 1 × 32 here where the host
+/// one motion of each arm not yet identified), 1 × 30 here where the host
 /// judges 16 × 128 (`ExactParams::DEFAULT`), to fit the time budget of one
 /// selection (docs/embedded.md has the host's trials with these values).
 /// The rest of the config's exact parameters are kept.
 const TARGET_EXACT: TargetExact = TargetExact {
     proposals: 1,
-    sample: 32,
+    sample: 30,
 };
 
 #[derive(Clone, Copy, Debug)]
