@@ -220,39 +220,29 @@ fn run(clock: Clock) -> Result<bool, &'static str> {
         print_sizes();
         return Ok(true);
     }
+    // One generated problem module's parts, and its capacities as the
+    // identifier's const parameters.
+    macro_rules! identify_problem {
+        ($name:ident) => {{
+            use problems::$name as p;
+            let problem = Problem {
+                name: p::NAME,
+                robot: p::robot,
+                world: p::world,
+                start: p::start,
+                space: p::space,
+                params: p::params,
+                plant_increment: p::PLANT_INCREMENT,
+                sensor: p::SENSOR,
+            };
+            identify::<_, { p::POPULATION }, { p::BANK }, { p::EXACT }, p::Key>(
+                &problem, request, &clock,
+            )
+        }};
+    }
     match request.problem {
-        ProblemName::Order => {
-            use problems::order as p;
-            let problem = Problem {
-                name: p::NAME,
-                robot: p::robot,
-                world: p::world,
-                start: p::start,
-                space: p::space,
-                params: p::params,
-                plant_increment: p::PLANT_INCREMENT,
-                sensor: p::SENSOR,
-            };
-            identify::<_, { p::POPULATION }, { p::BANK }, { p::EXACT }, p::Key>(
-                &problem, request, &clock,
-            )
-        }
-        ProblemName::Axes => {
-            use problems::axes as p;
-            let problem = Problem {
-                name: p::NAME,
-                robot: p::robot,
-                world: p::world,
-                start: p::start,
-                space: p::space,
-                params: p::params,
-                plant_increment: p::PLANT_INCREMENT,
-                sensor: p::SENSOR,
-            };
-            identify::<_, { p::POPULATION }, { p::BANK }, { p::EXACT }, p::Key>(
-                &problem, request, &clock,
-            )
-        }
+        ProblemName::Order => identify_problem!(order),
+        ProblemName::Axes => identify_problem!(axes),
     }
 }
 
