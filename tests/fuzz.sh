@@ -5,6 +5,14 @@
 #
 #   bash tests/fuzz.sh 60            # every target, 60 s each
 #   bash tests/fuzz.sh 600 wire_decoder
+#   RUNS=100000000 bash tests/fuzz.sh 3600 wire_decoder   # stop at 10^8
+#
+# The targets are built without a sanitizer (the workspace forbids unsafe
+# code, so AddressSanitizer only slowed them, eight times for the wire
+# decoder) and with debug assertions, so that an arithmetic overflow is a
+# crash too; SANITIZER=address builds them with ASan. Each runs on one core.
+# The wire decoder's inputs are at most 14 bytes: a flags byte, 4 of
+# identifier, a length and 8 of data.
 #
 # The committed seeds are in fuzz/corpus/TARGET; what a run adds goes to
 # fuzz/target/corpus/TARGET, crashes to fuzz/artifacts/TARGET.
@@ -23,9 +31,10 @@ targets=("$@")
 if (( ${#targets[@]} == 0 )); then
     mapfile -t targets < <(cargo +nightly fuzz list)
 fi
-cargo +nightly fuzz build -O >/dev/null
+build=(-O --debug-assertions --sanitizer "${SANITIZER:-none}")
+cargo +nightly fuzz build "${build[@]}" >/dev/null
 
-printf '%-16s %14s %8s  %s\n' target executions crashes artifacts
+printf '%-16s %14s %10s %8s  %s\n' target executions exec/s crashes artifacts
 failed=0
 for target in "${targets[@]}"; do
     work=target/corpus/$target
@@ -33,9 +42,12 @@ for target in "${targets[@]}"; do
     # Slow units are reported, not counted as crashes.
     before=$(find "artifacts/$target" -type f ! -name 'slow-unit-*' | wc -l)
     log=target/fuzz-$target.log
+    options=(-max_total_time="$seconds" -print_final_stats=1)
+    [[ -z ${RUNS:-} ]] || options+=(-runs="$RUNS")
+    [[ $target != wire_decoder ]] || options+=(-max_len=14)
     set +e
-    cargo +nightly fuzz run -O "$target" "$work" "corpus/$target" -- \
-        -max_total_time="$seconds" -print_final_stats=1 >"$log" 2>&1
+    cargo +nightly fuzz run "${build[@]}" "$target" "$work" "corpus/$target" -- \
+        "${options[@]}" >"$log" 2>&1
     status=$?
     set -e
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
@@ -48,7 +60,8 @@ for target in "${targets[@]}"; do
     if (( status != 0 && crashes == 0 )); then
         crashes="?"
     fi
-    printf '%-16s %14s %8s  %s\n' "$target" "${runs:-0}" "$crashes" \
+    rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+    printf '%-16s %14s %10s %8s  %s\n' "$target" "${runs:-0}" "${rate:-?}" "$crashes" \
         "$( ((after > before)) && echo "fuzz/artifacts/$target (log: fuzz/$log)" )"
     if (( status != 0 )); then
         failed=1

@@ -8,17 +8,41 @@
 //! then an 8-byte seed; then one byte per step (bit 0: the contact flag,
 //! bits 1..=2: the reading: the target, the start, four bytes per joint as
 //! `f32`, or a second observation out of turn).
+//!
+//! Kept small so that a unit takes milliseconds: at most [`STEPS`] steps,
+//! and the exact strategy's proposals and sample at most [`PROPOSALS`] and
+//! [`SAMPLE`] (its defaults of 16 and 128 made one unit take seconds).
+//! A byte of 255 in those overrides gives a value beyond the core's bound,
+//! so refusals stay covered.
 #![no_main]
 
-use bodyschema_host::config::Problem;
-use bodyschema_host::space::AnySpace;
+use bodyschema_core::exact::{MAX_PROPOSALS, MAX_SAMPLE};
 use bodyschema_core::identify::{Action, Identifier, StopRule, Strategy};
 use bodyschema_core::kinematics::JointVector;
 use bodyschema_core::space::ModelSpace;
+use bodyschema_host::config::Problem;
+use bodyschema_host::space::AnySpace;
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;
 
 type Small = Identifier<AnySpace, 64, 2048, 1024>;
+
+/// Most observations fed to one identifier.
+const STEPS: usize = 16;
+/// Most motions the exact strategy proposes per test.
+const PROPOSALS: usize = 4;
+/// Most candidates of the moving arm the exact strategy judges a motion on.
+const SAMPLE: usize = 16;
+
+/// `byte` reduced to `0..=max`, or `beyond` (out of the core's range) for
+/// 255.
+fn bounded(byte: u8, max: usize, beyond: usize) -> usize {
+    if byte == u8::MAX {
+        beyond
+    } else {
+        usize::from(byte) % (max + 1)
+    }
+}
 
 /// arm4 ships embedded; gantry6 (a prismatic module) is read from the
 /// repository's configs/.
@@ -85,6 +109,8 @@ fuzz_target!(|input: &[u8]| {
     } else {
         Strategy::Paper
     };
+    params.exact.proposals = PROPOSALS;
+    params.exact.sample = SAMPLE;
     // Parameter overrides, each present if its flag bit is set.
     let Some(overrides) = bytes.byte() else {
         return;
@@ -126,8 +152,8 @@ fuzz_target!(|input: &[u8]| {
             Some(())
         })?;
         set(5, &mut |b| {
-            params.exact.proposals = usize::from(b.byte()?);
-            params.exact.sample = usize::from(b.byte()?) * 2;
+            params.exact.proposals = bounded(b.byte()?, PROPOSALS, MAX_PROPOSALS + 1);
+            params.exact.sample = bounded(b.byte()?, SAMPLE, MAX_SAMPLE + 1);
             params.exact.patience = u32::from(b.byte()? % 40);
             params.exact.check_spacing = b.f32()?;
             Some(())
@@ -163,7 +189,7 @@ fuzz_target!(|input: &[u8]| {
     };
     let mut identifier = identifier;
     let modules = setup.robot.module_count();
-    for _ in 0..48 {
+    for _ in 0..STEPS {
         let Some(step) = bytes.byte() else {
             break;
         };
@@ -193,4 +219,6 @@ fuzz_target!(|input: &[u8]| {
         };
         let _ = identifier.observe(collided, &reading);
     }
+    let outcome = identifier.outcome();
+    assert!(problem.space.rank(&outcome.fittest).is_some());
 });
