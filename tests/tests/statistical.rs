@@ -88,3 +88,26 @@ fn arm4_order_exact_is_confident_on_the_truth_in_49_of_50_trials() {
 fn gantry6_axes_exact_is_confident_on_the_truth_in_9_of_10_trials() {
     confident_on_the_truth("gantry6-axes.toml", 10, 9);
 }
+
+/// Every test of the default strategy is one plant move and `simulate`
+/// counts each: with a collision sensor that is always wrong, every test's
+/// flag is wrong and the share it reports is exactly 1. (A move the
+/// strategy made without counting it as a test would count as a wrong
+/// flag over no test.)
+#[test]
+fn every_test_of_the_exact_strategy_is_one_counted_plant_move() {
+    let mut problem = problem("arm4-order.toml");
+    problem.simulation.false_contact_rate = 1.0;
+    problem.simulation.missed_contact_rate = 1.0;
+    let params = problem
+        .params(StopRule::Confident)
+        .unwrap_or_else(|(k, m)| panic!("{k}: {m}"));
+    let results = run_trials(&problem, &params, 1, 4, &|_| {}).unwrap_or_else(|e| panic!("{e}"));
+    for result in &results {
+        assert_eq!(result.outcome.strategy, Strategy::Exact);
+        assert!(result.outcome.tests > 0);
+        assert_eq!(result.sensor_errors, result.outcome.tests);
+    }
+    let summary = Summary::new(&problem, &params, 1, &results, 0.0);
+    assert_eq!(summary.sensor_error_rate, 1.0);
+}
