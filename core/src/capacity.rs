@@ -10,10 +10,22 @@
 //! [`MAX_CHECKS`](crate::exact::MAX_CHECKS),
 //! [`MAX_PROPOSALS`](crate::exact::MAX_PROPOSALS)).
 
-/// Joints (modules) in the whole robot, over all arms.
+/// Joints (modules) in the whole robot, over all arms: 16 for a
+/// microcontroller, 32 with the `large-robots` feature (a host).
+#[cfg(not(feature = "large-robots"))]
 pub const MAX_MODULES: usize = 16;
-/// Independent serial chains mounted on the base.
+/// Joints (modules) in the whole robot, over all arms: 16 for a
+/// microcontroller, 32 with the `large-robots` feature (a host).
+#[cfg(feature = "large-robots")]
+pub const MAX_MODULES: usize = 32;
+/// Independent serial chains mounted on the base: 2 for a microcontroller,
+/// 4 with the `large-robots` feature.
+#[cfg(not(feature = "large-robots"))]
 pub const MAX_ARMS: usize = 2;
+/// Independent serial chains mounted on the base: 2 for a microcontroller,
+/// 4 with the `large-robots` feature.
+#[cfg(feature = "large-robots")]
+pub const MAX_ARMS: usize = 4;
 /// Collision capsules attached to one module's link.
 pub const MAX_LINK_CAPSULES: usize = 3;
 /// Capsules of the whole robot.

@@ -159,9 +159,13 @@ struct StillPick {
     level: u8,
 }
 
+/// Most likely candidates of the still arms one turn draws: up to
+/// [`MAX_SAMPLE`] of every arm but the moving one.
+const STILL_PICKS: usize = MAX_SAMPLE * (MAX_ARMS - 1);
+
 /// The likely candidates of the still arms that one turn drew, in the order
-/// drawn: every arm but the moving one, up to [`MAX_SAMPLE`] each.
-type StillDraw = heapless::Vec<StillPick, { MAX_SAMPLE * (MAX_ARMS - 1) }>;
+/// drawn.
+type StillDraw = heapless::Vec<StillPick, STILL_PICKS>;
 
 /// One likely candidate of a still arm: the box around its posed links,
 /// its weight, and where its capsules are in [`Still::capsules`] (`None`
@@ -178,7 +182,7 @@ struct StillCandidate {
 #[derive(Clone, Debug, PartialEq)]
 struct Still {
     around: Reach,
-    each: heapless::Vec<StillCandidate, MAX_SAMPLE>,
+    each: heapless::Vec<StillCandidate, STILL_PICKS>,
     capsules: heapless::Vec<PosedCapsule, STILL_CAPSULES>,
     total: f32,
 }

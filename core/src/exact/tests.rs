@@ -199,6 +199,10 @@ fn a_motion_moves_only_one_arm_within_its_limits() {
 }
 
 #[test]
+#[cfg_attr(
+    feature = "large-robots",
+    ignore = "sized for a microcontroller: `cargo test -p bodyschema-core` runs it"
+)]
 fn memory_at_baxter_scale() {
     // Baxter's order problem: 2 × 7! = 10,080 candidates, one byte each,
     // plus which still candidates the last test was judged against (an
@@ -211,4 +215,82 @@ fn memory_at_baxter_scale() {
         size_of::<ExactTest>()
     );
     assert!(size < 15 * 1024, "{size} bytes");
+}
+
+/// Three copies of [`testing::arm4`], 1.2 m apart along y, each with a wall
+/// 0.45 m in front of it and one 0.45 m to its right, over a floor.
+#[cfg(feature = "large-robots")]
+fn three_arm4() -> (Robot, World) {
+    use crate::geometry::{Cuboid, HalfSpace, Point, Pose, Vector};
+    use crate::world::Shape;
+    let one = testing::arm4();
+    let mut modules = std::vec::Vec::new();
+    let mut arms = std::vec::Vec::new();
+    let mut shapes = std::vec![
+        Shape::HalfSpace(HalfSpace::new(Vector::z(), 0.0).unwrap()),
+        Shape::HalfSpace(HalfSpace::new(-Vector::x(), -0.45).unwrap()),
+    ];
+    for a in 0..3u8 {
+        let y = 1.2 * f32::from(a);
+        modules.extend_from_slice(one.modules());
+        arms.push(Arm {
+            mount: Pose::translation(0.0, y, 0.2),
+            first: 4 * a,
+            len: 4,
+        });
+        shapes.push(Shape::Cuboid(Cuboid::from_corners(
+            Point::new(-1.0, y - 0.55, 0.0),
+            Point::new(0.45, y - 0.45, 1.5),
+        )));
+    }
+    (
+        Robot::new(&modules, &arms, 1).unwrap(),
+        World::new(&shapes).unwrap(),
+    )
+}
+
+#[test]
+#[cfg(feature = "large-robots")]
+fn identifies_the_orders_of_three_arms() {
+    let (robot, world) = three_arm4();
+    let space = OrderSpace::new(&robot).unwrap();
+    assert_eq!(space.arm_sizes().as_slice(), &[24, 24, 24]);
+    let start = JointVector::zeros(12).unwrap();
+    // Six truths spread over the 24^3 ranks, every arm's digit changing.
+    for k in 0..6 {
+        let truth = space.unrank(k * 5_000 % space.size()).unwrap();
+        let mut plant = Plant::new(
+            robot.clone(),
+            world.clone(),
+            truth,
+            start,
+            0.01,
+            SensorPdf::Uniform,
+            k,
+        )
+        .unwrap();
+        let mut identifier = Identifier::<OrderSpace, 12, 512, 72>::new(
+            robot.clone(),
+            world.clone(),
+            space.clone(),
+            params(Strategy::Exact),
+            start,
+            k,
+            None,
+        )
+        .unwrap();
+        let outcome = loop {
+            match identifier.next_action() {
+                Action::MoveTo(target) => {
+                    let moved = plant.execute(&target);
+                    identifier.observe(moved.collided, &moved.reading).unwrap();
+                }
+                Action::Finished(outcome) => break outcome,
+            }
+        };
+        assert_eq!(outcome.strategy, Strategy::Exact);
+        assert_eq!(outcome.reason, StopReason::Confident, "truth {truth}");
+        assert_eq!(outcome.fittest, truth);
+        std::println!("truth {truth}: {} tests", outcome.tests);
+    }
 }

@@ -1,5 +1,5 @@
 use super::*;
-use crate::capacity::MAX_MODULES;
+use crate::capacity::{MAX_ARMS, MAX_MODULES};
 use crate::geometry::{Point, Pose, Vector};
 use crate::testing::{self, q};
 use core::f32::consts::FRAC_PI_2;
@@ -310,13 +310,16 @@ fn robot_new_validates_the_description() {
             "{arms:?}"
         );
     }
+    let one_each: Vec<Module> = (0..MAX_ARMS + 1).map(|_| modules[0].clone()).collect();
+    let arms: Vec<Arm> = (0..=MAX_ARMS as u8).map(|a| arm(a, 1)).collect();
+    assert!(Robot::new(&one_each[..MAX_ARMS], &arms[..MAX_ARMS], 1).is_ok());
     assert_eq!(
-        Robot::new(&modules, &[arm(0, 1), arm(1, 1), arm(2, 1)], 1),
+        Robot::new(&one_each, &arms, 1),
         Err(RobotError::TooManyArms)
     );
     let many: Vec<Module> = (0..MAX_MODULES + 1).map(|_| modules[0].clone()).collect();
     assert_eq!(
-        Robot::new(&many, &[arm(0, 17)], 1),
+        Robot::new(&many, &[arm(0, MAX_MODULES as u8 + 1)], 1),
         Err(RobotError::TooManyModules)
     );
     let mut bad = modules.clone();

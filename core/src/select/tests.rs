@@ -541,6 +541,10 @@ fn select_test_is_the_reference_algorithm_to_the_bit() {
 }
 
 #[test]
+#[cfg_attr(
+    feature = "large-robots",
+    ignore = "sized for a microcontroller: `cargo test -p bodyschema-core` runs it"
+)]
 fn the_selection_of_the_baxter_problem_takes_a_few_tens_of_kb_of_stack() {
     let predictor = size_of::<Predictor<'static, 90, POOL_CAPSULES>>();
     let point = size_of::<JointMotions>();
