@@ -7,7 +7,9 @@
 #
 #   tests/vcan-identify.sh [--host-if-possible] [other run-in-vm.sh options]
 #
-# Env: SEED (default 1), SPEED (speed factor, default 1000), CARGO (cargo).
+# Env: SEED (default 1), SPEED (speed factor, default 1000), PATIENCE (wall
+# seconds of the reply, heartbeat and watchdog timeouts, default 3), CARGO
+# (cargo).
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
@@ -19,10 +21,11 @@ started=$(date +%s%N)
 built=$(date +%s%N)
 env_file=$(mktemp)
 trap 'rm -f "$env_file"' EXIT
-# The guest script reads SEED/SPEED; pass them through a prefix.
+# The guest script reads SEED/SPEED/PATIENCE; pass them through a prefix.
 {
     echo "SEED=${SEED:-1}"
     echo "SPEED=${SPEED:-1000}"
+    echo "PATIENCE=${PATIENCE:-3}"
     cat tests/vm/identify-guest.sh
 } >"$env_file"
 rc=0

@@ -76,6 +76,10 @@ pub struct Args {
     /// Seconds a module may take to answer a setpoint [default: bus.reply_timeout].
     #[arg(long)]
     reply_timeout: Option<f64>,
+    /// Seconds without a module's heartbeat before it counts as lost
+    /// [default: bus.heartbeat_timeout].
+    #[arg(long)]
+    heartbeat_timeout: Option<f64>,
 }
 
 pub fn run(args: Args) -> Result<(), CliError> {
@@ -162,11 +166,15 @@ impl Modules {
                 .sensor_noise()
                 .map_err(|(key, message)| format!("{key}: {message}"))?,
         };
+        let overrides = modules::ModuleOverrides {
+            control_rate: args.rate,
+            watchdog: None,
+        };
         let mut sim = modules::simulator(
             problem,
             truth,
             args.speed,
-            args.rate,
+            overrides,
             &options,
             Instant::now(),
         )?;
@@ -219,6 +227,7 @@ fn drive(problem: &Problem, args: &Args, bus: Box<dyn Bus>) -> Result<IdentifyRe
             speed_fraction: args.speed_fraction,
             discovery_timeout: args.discovery_timeout,
             reply_timeout: args.reply_timeout,
+            heartbeat_timeout: args.heartbeat_timeout,
             retry_interval: None,
         },
         seed: args.seed,

@@ -18,17 +18,29 @@ use bodyschema_sim::{SimOptions, SimSetup, Simulator};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
+/// `bodyschema-sim`'s overrides of the problem file's `[bus]` section
+/// (omitted: the file's).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct ModuleOverrides {
+    /// `--rate`: setpoints per second the modules assume
+    /// (`bus.control_rate`).
+    pub control_rate: Option<f64>,
+    /// `--watchdog`: robot seconds without a setpoint after which a tracking
+    /// module holds and reports a fault (`bus.watchdog`).
+    pub watchdog: Option<f64>,
+}
+
 /// The modules of `problem` at its start configuration, with `truth` as the
-/// true model, their clocks `speed` times faster than real time, at
-/// `rate` setpoints per second (omitted: `bus.control_rate`). Errors: the
-/// truth is not in the space or touches something at the start, or the
-/// `[bus]` section is invalid (naming `--rate` when its value is the
-/// cause).
+/// true model, their clocks `speed` times faster than real time, with the
+/// `[bus]` values of `overrides` where given. Errors: the truth is not in
+/// the space or touches something at the start, or the `[bus]` section is
+/// invalid (naming the flag, `--rate` or `--watchdog`, when its value is
+/// the cause).
 pub fn simulator(
     problem: &Problem,
     truth: Model,
     speed: SpeedFactor,
-    rate: Option<f64>,
+    overrides: ModuleOverrides,
     options: &SimOptions,
     now: Instant,
 ) -> Result<Simulator, String> {
@@ -42,13 +54,20 @@ pub fn simulator(
     }
     let setup = &problem.setup;
     let mut bus = problem.bus.clone();
-    if let Some(rate) = rate {
-        bus.control_rate = rate;
-    }
+    bus.control_rate = overrides.control_rate.unwrap_or(bus.control_rate);
+    bus.watchdog = overrides.watchdog.unwrap_or(bus.watchdog);
     let modules = setup.robot.module_count();
-    bus.validate(modules).map_err(|(key, message)| match rate {
-        Some(rate) if key == "bus.control_rate" => format!("--rate {rate}: {message}"),
-        _ => format!("{}: key `{key}`: {message}", problem.source),
+    bus.validate(modules).map_err(|(key, message)| {
+        let flag = [
+            ("bus.control_rate", "--rate", overrides.control_rate),
+            ("bus.watchdog", "--watchdog", overrides.watchdog),
+        ]
+        .into_iter()
+        .find_map(|(k, flag, value)| value.filter(|_| k == key).map(|v| (flag, v)));
+        match flag {
+            Some((flag, value)) => format!("{flag} {value}: {message}"),
+            None => format!("{}: key `{key}`: {message}", problem.source),
+        }
     })?;
     let nodes = bus
         .node_ids(modules)

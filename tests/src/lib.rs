@@ -68,7 +68,15 @@ pub fn sim_options(seed: u64) -> SimOptions {
 
 /// The simulator of `problem` as `bodyschema-sim --speed 1000` runs it.
 pub fn simulator(problem: &Problem, truth: Model, options: &SimOptions) -> Simulator {
-    match bodyschema::modules::simulator(problem, truth, speed(), None, options, Instant::now()) {
+    let overrides = bodyschema::modules::ModuleOverrides::default();
+    match bodyschema::modules::simulator(
+        problem,
+        truth,
+        speed(),
+        overrides,
+        options,
+        Instant::now(),
+    ) {
         Ok(sim) => sim,
         Err(e) => panic!("{e}"),
     }

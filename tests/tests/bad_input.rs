@@ -1,9 +1,10 @@
 //! Bad command-line input is refused before anything runs, and the error
 //! names the flag, not a config key: trial counts, outputs that cannot be
-//! written, overrides out of range, `bodyschema-sim --rate 0`, collision
-//! sensor error rates that are not probabilities.
+//! written, overrides out of range, `bodyschema-sim --rate 0` and
+//! `--watchdog 0`, collision sensor error rates that are not probabilities.
+//! And the timeout flags' values in range set the driver's timeouts.
 
-use bodyschema::modules::{parse_truth, simulator};
+use bodyschema::modules::{ModuleOverrides, parse_truth, simulator};
 use bodyschema_host::bus::timing::SpeedFactor;
 use bodyschema_host::config::Problem;
 use bodyschema_host::robot::{BusOverrides, DriverConfig};
@@ -100,6 +101,32 @@ fn overrides_out_of_range_blame_the_flag() {
     };
     let message = DriverConfig::new(&problem, SpeedFactor::REAL_TIME, &overrides).unwrap_err();
     assert!(message.starts_with("--reply-timeout -1: "), "{message}");
+    let overrides = BusOverrides {
+        heartbeat_timeout: Some(0.0),
+        ..BusOverrides::default()
+    };
+    let message = DriverConfig::new(&problem, SpeedFactor::REAL_TIME, &overrides).unwrap_err();
+    assert!(
+        message.starts_with("--heartbeat-timeout 0: expected a positive number of seconds"),
+        "{message}"
+    );
+}
+
+#[test]
+fn the_timeout_flags_set_the_drivers_wall_clock_timeouts() {
+    let problem = Problem::load("embedded:arm4-order.toml").unwrap();
+    let speed = SpeedFactor::new(1000.0).unwrap();
+    let config = DriverConfig::new(&problem, speed, &BusOverrides::default()).unwrap();
+    assert_eq!(config.heartbeat_timeout, Duration::from_millis(250));
+    // Robot seconds, as the config's: 3000 at speed 1000 is 3 s.
+    let overrides = BusOverrides {
+        reply_timeout: Some(3000.0),
+        heartbeat_timeout: Some(3000.0),
+        ..BusOverrides::default()
+    };
+    let config = DriverConfig::new(&problem, speed, &overrides).unwrap();
+    assert_eq!(config.reply_timeout, Duration::from_secs(3));
+    assert_eq!(config.heartbeat_timeout, Duration::from_secs(3));
 }
 
 #[test]
@@ -127,21 +154,37 @@ fn the_retry_interval_is_a_quarter_of_the_reply_timeout_unless_given() {
 }
 
 #[test]
-fn the_simulators_rate_flag_is_blamed_for_its_own_value() {
+fn the_simulators_rate_and_watchdog_flags_are_blamed_for_their_own_values() {
     let problem = Problem::load("embedded:arm4-order.toml").unwrap();
     let truth = parse_truth(&problem, "0z 1z 2z 3z").unwrap();
-    for rate in [0.0, -5.0, f64::NAN, 1e9] {
-        let message = simulator(
+    let refused_with = |overrides: ModuleOverrides| {
+        simulator(
             &problem,
             truth,
             SpeedFactor::REAL_TIME,
-            Some(rate),
+            overrides,
             &SimOptions::default(),
             Instant::now(),
         )
-        .unwrap_err();
+        .unwrap_err()
+    };
+    for bad in [0.0, -5.0, f64::NAN, 1e9] {
+        let message = refused_with(ModuleOverrides {
+            control_rate: Some(bad),
+            ..ModuleOverrides::default()
+        });
         assert!(
-            message.starts_with(&format!("--rate {rate}: expected a rate in (0, 10000] Hz")),
+            message.starts_with(&format!("--rate {bad}: expected a rate in (0, 10000] Hz")),
+            "{message}"
+        );
+        let message = refused_with(ModuleOverrides {
+            watchdog: Some(bad),
+            ..ModuleOverrides::default()
+        });
+        assert!(
+            message.starts_with(&format!(
+                "--watchdog {bad}: expected a positive number of seconds (at most 3600)"
+            )),
             "{message}"
         );
     }

@@ -3,16 +3,26 @@
 # truth and that the candump log parses back (can-utils' canplayer reads
 # every line and prints it back identically, and every line has the -L
 # format). Runs in the VM under busybox sh, or on a host with vcan0.
+#
+# Timeouts: the host's reply and heartbeat-loss timeouts and the modules'
+# watchdog are PATIENCE seconds of wall time (default 3), not the config's
+# 100 ms: the emulated guest of a busy machine leaves a process unscheduled
+# for longer than that. A setpoint still unanswered after its repeats, or a
+# module silent for PATIENCE, still fails the run.
 set -eu
 config=configs/arm4-order.toml
 seed=${SEED:-1}
 speed=${SPEED:-1000}
+patience=${PATIENCE:-3}
+# The flags take robot seconds, as the config does: wall seconds x speed.
+patient=$((patience * speed))
 iface=vcan0
 fail() { echo "identify-guest: FAIL: $*"; exit 1; }
 # Centiseconds since boot (busybox date has no %N).
 now_cs() { read -r up _ </proc/uptime; echo "${up%.*}${up#*.}"; }
 
-bodyschema-sim --iface "$iface" --config "$config" --seed "$seed" --speed "$speed" >sim.txt 2>&1 &
+bodyschema-sim --iface "$iface" --config "$config" --seed "$seed" --speed "$speed" \
+    --watchdog "$patient" >sim.txt 2>&1 &
 sim=$!
 i=0
 while ! grep -q '^truth: ' sim.txt 2>/dev/null; do
@@ -26,13 +36,14 @@ echo "identify-guest: simulator up, truth $truth"
 t0=$(now_cs)
 status=0
 bodyschema identify --iface "$iface" --config "$config" --seed "$seed" --speed "$speed" \
+    --reply-timeout "$patient" --heartbeat-timeout "$patient" \
     --log /tmp/identify.log --json /tmp/identify.json >identify.txt 2>identify.err || status=$?
 t1=$(now_cs)
 kill -INT "$sim" 2>/dev/null || true
 wait "$sim" || true
 cat identify.txt
 [ "$status" -eq 0 ] || { cat identify.err; cat sim.txt; fail "bodyschema identify exited with $status"; }
-echo "identify-guest: identify took $(((t1 - t0) / 100)).$(((t1 - t0) % 100 / 10)) s of wall time"
+echo "identify-guest: identify took $(((t1 - t0) / 100)).$(((t1 - t0) % 100 / 10)) s of wall time, timeouts ${patience} s"
 grep -E '^node ' sim.txt | head -n 4
 
 model=$(sed -n 's/^model: //p' identify.txt)
@@ -57,4 +68,5 @@ if command -v canplayer >/dev/null; then
     }
     echo "identify-guest: canplayer read all $lines log lines back identically"
 fi
-echo "identify-guest: log $lines lines ($sent sent, $received received)"
+stale=$(sed -n 's/^ *"stale_replies": \([0-9]*\).*/\1/p' /tmp/identify.json)
+echo "identify-guest: log $lines lines ($sent sent, $received received), $stale stale replies"

@@ -82,7 +82,9 @@ copy_with_libs() {
     mkdir -p "$root$dest"
     for prog in "$@"; do
         rm -f "$root$dest/$(basename "$prog")"   # may be a busybox applet link
-        cp -L "$prog" "$root$dest/"
+        # Without debug info (binutils' strip, there with the linker): the
+        # initramfs is packed here and unpacked in the emulated guest.
+        strip --strip-debug -o "$root$dest/$(basename "$prog")" "$prog"
         if ldd "$prog" 2>/dev/null | grep -q 'not found'; then
             die "ldd '$prog' reports missing libraries: $(ldd "$prog" | grep 'not found' | tr -s ' \t\n' ' ')"
         fi

@@ -1,8 +1,9 @@
 //! `bodyschema-sim --iface vcan0 --config configs/baxter-order.toml
-//! [--truth SPEC | --seed S] [--rate HZ] [--speed S]`: every module of a
-//! configured robot as a CAN node on a SocketCAN interface.
+//! [--truth SPEC | --seed S] [--rate HZ] [--watchdog SECONDS] [--speed S]`:
+//! every module of a configured robot as a CAN node on a SocketCAN
+//! interface.
 
-use bodyschema::modules::{parse_truth, run, simulator};
+use bodyschema::modules::{ModuleOverrides, parse_truth, run, simulator};
 use bodyschema_host::bus::timing::SpeedFactor;
 use bodyschema_host::bus::{Bus, SocketCan};
 use bodyschema_host::config::Problem;
@@ -40,6 +41,11 @@ struct Args {
     /// config's bus.control_rate].
     #[arg(long)]
     rate: Option<f64>,
+    /// Seconds of robot time (divided by --speed) without a setpoint after
+    /// which a tracking module holds and reports a fault [default: the
+    /// config's bus.watchdog].
+    #[arg(long, value_name = "SECONDS")]
+    watchdog: Option<f64>,
     /// Run the modules' clocks this many times faster than real time.
     #[arg(long, default_value = "1")]
     speed: SpeedFactor,
@@ -102,11 +108,15 @@ fn run_main(args: Args) -> Result<(), String> {
         reboot_after,
         noise,
     };
+    let overrides = ModuleOverrides {
+        control_rate: args.rate,
+        watchdog: args.watchdog,
+    };
     let mut sim = simulator(
         &problem,
         truth,
         args.speed,
-        args.rate,
+        overrides,
         &options,
         Instant::now(),
     )?;

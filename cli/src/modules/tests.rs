@@ -1,7 +1,8 @@
 //! Tests of the modules' runner: the `--truth` syntax, and the simulator
-//! built from a problem file.
+//! built from a problem file, with the `--watchdog` override.
 
 use super::*;
+use bodyschema_core::wire::{Faults, Message, NodeState, Setpoint};
 
 fn load(name: &str) -> Problem {
     Problem::load(&format!("embedded:{name}")).unwrap()
@@ -41,7 +42,7 @@ fn the_simulator_takes_the_nodes_names_and_clocks_of_the_problem() {
         &problem,
         truth,
         fast,
-        None,
+        ModuleOverrides::default(),
         &SimOptions::default(),
         Instant::now(),
     )
@@ -53,11 +54,15 @@ fn the_simulator_takes_the_nodes_names_and_clocks_of_the_problem() {
     );
     let names: Vec<&str> = sim.nodes().iter().map(|n| n.config.name.as_str()).collect();
     assert_eq!(names, problem.setup.module_names);
+    let rate = ModuleOverrides {
+        control_rate: Some(0.0),
+        ..ModuleOverrides::default()
+    };
     let error = simulator(
         &problem,
         truth,
         fast,
-        Some(0.0),
+        rate,
         &SimOptions::default(),
         Instant::now(),
     )
@@ -69,7 +74,7 @@ fn the_simulator_takes_the_nodes_names_and_clocks_of_the_problem() {
         &problem,
         order,
         fast,
-        None,
+        ModuleOverrides::default(),
         &SimOptions::default(),
         Instant::now(),
     )
@@ -78,4 +83,62 @@ fn the_simulator_takes_the_nodes_names_and_clocks_of_the_problem() {
         error.contains("is not a model of baxter-order's order space"),
         "{error}"
     );
+}
+
+/// The modules' states after one setpoint each at `t0` (which arms their
+/// watchdogs) and a poll at `at`.
+fn states_after_one_setpoint(sim: &mut Simulator, t0: Instant, at: Instant) -> Vec<NodeState> {
+    let mut out: Vec<Frame> = Vec::new();
+    sim.poll(t0, &mut out);
+    let setpoints: Vec<Frame> = sim
+        .nodes()
+        .iter()
+        .map(|node| {
+            Message::Setpoint(Setpoint {
+                node: node.config.node,
+                position: node.reading_micro(),
+                speed_limit: 100,
+                sequence: 1,
+            })
+            .encode::<Frame>()
+            .unwrap()
+        })
+        .collect();
+    for frame in &setpoints {
+        sim.handle_frame(t0, frame, &mut out);
+    }
+    sim.poll(at, &mut out);
+    sim.nodes().iter().map(|node| node.state).collect()
+}
+
+#[test]
+fn the_watchdog_flag_sets_the_modules_watchdog_in_robot_seconds() {
+    let problem = load("arm4-order.toml");
+    let truth = Model::nominal(&problem.setup.robot);
+    let fast = SpeedFactor::new(1000.0).unwrap();
+    let build = |watchdog: Option<f64>, t0: Instant| {
+        let overrides = ModuleOverrides {
+            watchdog,
+            ..ModuleOverrides::default()
+        };
+        simulator(&problem, truth, fast, overrides, &SimOptions::default(), t0).unwrap()
+    };
+    let t0 = Instant::now();
+    let ms = |n: u64| t0 + Duration::from_millis(n);
+    let tripped = |sim: &Simulator| {
+        sim.nodes()
+            .iter()
+            .all(|n| n.state == NodeState::Holding && n.faults.contains(Faults::WATCHDOG))
+    };
+    // The config's 0.1 s of robot time lasts 100 ms (its real-time length).
+    let mut sim = build(None, t0);
+    let tracking = vec![NodeState::Tracking; 4];
+    assert_eq!(states_after_one_setpoint(&mut sim, t0, ms(99)), tracking);
+    sim.poll(ms(100), &mut Vec::<Frame>::new());
+    assert!(tripped(&sim));
+    // 3000 s of robot time at speed 1000 last 3 s.
+    let mut sim = build(Some(3000.0), t0);
+    assert_eq!(states_after_one_setpoint(&mut sim, t0, ms(2999)), tracking);
+    sim.poll(ms(3000), &mut Vec::<Frame>::new());
+    assert!(tripped(&sim));
 }

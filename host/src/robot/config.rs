@@ -31,6 +31,7 @@ pub struct BusOverrides {
     pub speed_fraction: Option<f64>,
     pub discovery_timeout: Option<f64>,
     pub reply_timeout: Option<f64>,
+    pub heartbeat_timeout: Option<f64>,
     /// Robot seconds between the repeats of an unanswered tick or info
     /// request, at most the reply timeout; no flag sets it [default: the
     /// reply timeout / (`RETRIES` + 1)]. Lets the loopback tests wait long
@@ -78,6 +79,7 @@ impl DriverConfig {
         bus.speed_fraction = overrides.speed_fraction.unwrap_or(bus.speed_fraction);
         bus.discovery_timeout = overrides.discovery_timeout.unwrap_or(bus.discovery_timeout);
         bus.reply_timeout = overrides.reply_timeout.unwrap_or(bus.reply_timeout);
+        bus.heartbeat_timeout = overrides.heartbeat_timeout.unwrap_or(bus.heartbeat_timeout);
         let robot = &problem.setup.robot;
         bus.validate(robot.module_count())
             .map_err(|(key, message)| {
@@ -97,6 +99,11 @@ impl DriverConfig {
                         "bus.reply_timeout",
                         "--reply-timeout",
                         overrides.reply_timeout,
+                    ),
+                    (
+                        "bus.heartbeat_timeout",
+                        "--heartbeat-timeout",
+                        overrides.heartbeat_timeout,
                     ),
                 ]
                 .into_iter()
