@@ -8,26 +8,57 @@
 #   4. identification over a real SocketCAN vcan0 bus: in a qemu VM with
 #      Debian's kernel where this kernel has no vcan (tests/vm/), directly
 #      on the host where it has.
-# Each step prints its own summary line; the script stops at the first failure.
+# Each step prints its own summary line and, when it ends, its wall time and
+# the CPU time (user + sys) of its processes; the last line sums them up.
+# The script stops at the first failure.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-echo "== setup"
+# CPU seconds (user + sys) of this shell's finished child processes.
+cpu_seconds() {
+    awk -v hz="$(getconf CLK_TCK)" '{ printf "%.1f", ($16 + $17) / hz }' "/proc/$$/stat"
+}
+summary=()
+step_label="" step_wall=0 step_cpu=0
+# Ends the running step (if any) and prints its times; starts the step
+# labelled $1 (in the times) with the heading $2.
+step() {
+    if [[ -n $step_label ]]; then
+        local wall cpu
+        wall=$(awk -v a="$step_wall" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.0f", b - a }')
+        cpu=$(awk -v a="$step_cpu" -v b="$(cpu_seconds)" 'BEGIN { printf "%.0f", b - a }')
+        echo "run.sh: $step_label: $wall s wall, $cpu s CPU"
+        summary+=("$step_label $wall/$cpu")
+    fi
+    step_label=${1:-}
+    [[ -n $step_label ]] || return 0
+    echo "== ${2:-$1}"
+    step_wall=$EPOCHREALTIME
+    step_cpu=$(cpu_seconds)
+}
+started=$EPOCHREALTIME
+
+step setup
 rustup target list --installed | grep -qx thumbv7em-none-eabihf || rustup target add thumbv7em-none-eabihf
 
-echo "== cargo test --workspace"
+step test "cargo test --workspace"
 cargo test --workspace
 if ip link show vcan0 >/dev/null 2>&1; then
-    echo "== the in-process vcan0 test (vcan0 exists here)"
+    step vcan0-test "the in-process vcan0 test (vcan0 exists here)"
     cargo test -p bodyschema-tests --test integration -- --ignored vcan::
 fi
 
-echo "== core for thumbv7em-none-eabihf"
+step thumbv7em "core for thumbv7em-none-eabihf"
 cargo build --release -p bodyschema-core --target thumbv7em-none-eabihf
 echo "thumbv7em: 1 passed, 0 failed"
 
-echo "== the identifier on an emulated Cortex-M4F"
+step mcu "the identifier on an emulated Cortex-M4F"
 bash tests/mcu.sh
 
-echo "== identify over vcan0"
+step vcan "identify over vcan0"
 tests/vcan-identify.sh --host-if-possible
+step
+
+total=$(awk -v a="$started" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.0f", b - a }')
+cpu=$(cpu_seconds)
+echo "run.sh: all passed in $total s wall, ${cpu%.*} s CPU; per step, wall/CPU seconds: $(IFS=,; echo "${summary[*]}" | sed 's/,/, /g')"
