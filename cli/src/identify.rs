@@ -5,6 +5,7 @@
 
 use super::{CliError, progress_bar};
 use crate::modules;
+use bodyschema_core::identify::StopReason;
 use bodyschema_core::kinematics::Model;
 use bodyschema_host::bus::timing::SpeedFactor;
 use bodyschema_host::bus::{Bus, LoopbackBus, SocketCan};
@@ -284,10 +285,17 @@ fn print_report(problem: &Problem, args: &Args, report: &IdentifyReport) {
             "stop rule: confident, fired at iteration {iteration} after {} tests",
             o.tests
         ),
+        _ if o.reason == StopReason::Indistinguishable => println!(
+            "stop rule: confident, did not fire: no motion tried could tell the models left apart; the model is one of {}, unconfirmed",
+            report.tied.len() + 1
+        ),
         _ => println!(
             "stop rule: confident, did not fire: stopped at the iteration limit ({}); the model is the fittest, unconfirmed",
             o.iterations
         ),
+    }
+    for model in &report.tied {
+        println!("tied: {model}");
     }
     println!(
         "tests {}, collisions {}, iterations {}, test length {:.2}, mean time per test {:.4} s",
@@ -351,6 +359,7 @@ pub fn to_json(problem: &Problem, report: &IdentifyReport) -> serde_json::Value 
         "stop_rule": "confident",
         "stop_rule_fired": report.confident,
         "stop_reason": format!("{:?}", o.reason),
+        "tied": report.tied.iter().map(|m| m.to_string()).collect::<Vec<_>>(),
         "seed": report.seed,
         "start": report.start.as_slice(),
         "test_length": report.test_length,

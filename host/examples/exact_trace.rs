@@ -32,6 +32,7 @@ fn main() {
         .collect();
     println!("truth {truth} digits {digits:?}");
     let mut truth_misses = 0;
+    let mut q = problem.setup.start;
     loop {
         match id.next_action() {
             Action::Finished(outcome) => {
@@ -52,10 +53,23 @@ fn main() {
                         .map(|a| e.mismatches(a, digits[a]))
                         .collect()
                 };
+                let arms = problem.setup.robot.arms();
+                let moving: Vec<usize> = (0..arms.len())
+                    .filter(|&a| {
+                        arms[a]
+                            .positions()
+                            .any(|i| target.as_slice()[i] != q.as_slice()[i])
+                    })
+                    .collect();
                 let moved = plant.execute(&target);
+                q = moved.reading;
                 id.observe(moved.collided, &moved.reading).unwrap();
                 let e = id.exact().unwrap();
-                let mut line = format!("{:4} c={} ", id.outcome().tests, u8::from(moved.collided));
+                let mut line = format!(
+                    "{:4} c={} moves {moving:?} ",
+                    id.outcome().tests,
+                    u8::from(moved.collided)
+                );
                 for a in 0..sizes.len() {
                     let now = e.mismatches(a, digits[a]);
                     if now.map(|n| n.0) != before[a].map(|b| b.0) {

@@ -125,6 +125,9 @@ pub struct TrialResult {
     pub fittest_wrong_by_iteration: Vec<usize>,
     /// Tests whose contact flag the simulated sensor got wrong.
     pub sensor_errors: u32,
+    /// Whether the truth was among the models the run could not tell from
+    /// the one it reported (exact strategy; the reported one included).
+    pub truth_tied: bool,
 }
 
 impl TrialResult {
@@ -223,6 +226,9 @@ pub fn run_trial(
             }
         }
     };
+    let truth_tied = identifier
+        .exact()
+        .is_some_and(|exact| exact.ties_best(&problem.space, &truth));
     Ok(TrialResult {
         trial,
         truth,
@@ -231,6 +237,7 @@ pub fn run_trial(
         test_length,
         fittest_wrong_by_iteration: by_iteration,
         sensor_errors,
+        truth_tied,
     })
 }
 
@@ -324,8 +331,9 @@ pub struct Summary {
     pub tests_median: f64,
     pub tests_max: u32,
     /// Trials that ended as indistinguishable (exact strategy, confident
-    /// rule).
+    /// rule), and in how many of them the truth was among the models left.
     pub indistinguishable: usize,
+    pub indistinguishable_truth_left: usize,
     /// Trials in which the confident rule fired, and how often on the truth.
     pub confident_fired: usize,
     pub confident_agreed: usize,
@@ -393,6 +401,10 @@ impl Summary {
                 .iter()
                 .filter(|r| r.outcome.reason == StopReason::Indistinguishable)
                 .count(),
+            indistinguishable_truth_left: results
+                .iter()
+                .filter(|r| r.outcome.reason == StopReason::Indistinguishable && r.truth_tied)
+                .count(),
             config: problem.name(),
             space: format!("{:?}", problem.space_name).to_lowercase(),
             population: params.population,
@@ -441,6 +453,7 @@ impl Summary {
             "tests_median": self.tests_median,
             "tests_max": self.tests_max,
             "indistinguishable": self.indistinguishable,
+            "indistinguishable_truth_left": self.indistinguishable_truth_left,
             "space": self.space,
             "population": self.population,
             "alpha": self.alpha,

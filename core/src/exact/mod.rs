@@ -10,7 +10,10 @@
 //! whose posed capsules, grown by the contact margin, touch those of the
 //! other arms' likely candidates is *uncertain* for that
 //! motion and is not scored by it (the still candidates beyond the first
-//! [`STILL_CAPSULES`] capsules are judged by the box around their links).
+//! [`STILL_CAPSULES`] capsules are judged by the box around their links),
+//! unless the other arm is identified and the candidate, shrunk by its
+//! margin, touches that arm's model shrunk by the other's: then it touches
+//! as surely as it would touch the world.
 //!
 //! Scores are mismatches `m` (a byte per candidate). With a sensor that
 //! flips with probability ε, a candidate's posterior is proportional to
@@ -42,7 +45,9 @@
 //! the proposals aim at configurations where they disagree; when no
 //! motion is informative, the arm makes the one that most candidates
 //! predict free of contact and clear at its end, so that it gets somewhere
-//! new; after `patience` tests in a row with no informative motion, the
+//! new, unless an identified arm can first move to where it is an obstacle
+//! that tells them apart ([`Exact::reposition`]); after `patience` tests
+//! in a row with no informative motion, the
 //! candidates left are [`Exact::stuck`]: indistinguishable by contact.
 //!
 //! Memory: one byte per candidate of every arm (`E` in all: 10,080 for
@@ -58,7 +63,7 @@
 
 use crate::capacity::{MAX_ARMS, MAX_CAPSULES, MAX_MODULES};
 use crate::collision::ScreenedWorld;
-use crate::collision::capsules_touch;
+use crate::collision::{capsules_touch, capsules_touch_within};
 use crate::kinematics::{Arm, JointMotions, JointVector, Model, PosedCapsule, Robot, Slot};
 use crate::predict::{ArmStack, GradedMargin, Reach};
 use crate::random::{below, uniform};
@@ -79,6 +84,11 @@ pub const MAX_CHECKS: usize = 256;
 const FOCUS_CANDIDATES: usize = 8;
 /// Configurations drawn to find one where the candidates left disagree.
 const FOCUS_DRAWS: usize = 32;
+/// Motions of an identified arm tried when no motion of the others is
+/// informative ([`Exact::reposition`]).
+const REPOSITIONS: usize = 16;
+/// Motions of an open arm that judge where a repositioned arm would be.
+const LOOKAHEAD: usize = 32;
 /// Most motions proposed for one test.
 pub const MAX_PROPOSALS: usize = 1024;
 /// Relative weight from which a candidate of a still arm is one whose
@@ -168,28 +178,47 @@ const STILL_PICKS: usize = MAX_SAMPLE * (MAX_ARMS - 1);
 type StillDraw = heapless::Vec<StillPick, STILL_PICKS>;
 
 /// One likely candidate of a still arm: the box around its posed links,
-/// its weight, and where its capsules are in [`Still::capsules`] (`None`
-/// when they did not fit).
+/// its weight, where its capsules are in [`Still::capsules`] (`None` when
+/// they did not fit), and whether it is the identified model of its arm.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct StillCandidate {
     reach: Reach,
     weight: f32,
     capsules: Option<(u8, u8)>,
+    known: bool,
 }
 
 /// The likely candidates of the still arms, posed where they are held, and
-/// the box around them all.
+/// the box around them all; `known_margin`: the largest contact margin of
+/// an arm with a known candidate.
 #[derive(Clone, Debug, PartialEq)]
 struct Still {
     around: Reach,
     each: heapless::Vec<StillCandidate, STILL_PICKS>,
     capsules: heapless::Vec<PosedCapsule, STILL_CAPSULES>,
     total: f32,
+    known_margin: f32,
 }
 
 impl Still {
-    /// Adds a candidate posed as `capsules`.
-    fn add(&mut self, capsules: &[PosedCapsule], weight: f32) -> Result<(), ()> {
+    fn new() -> Self {
+        Still {
+            around: Reach::of(&[]),
+            each: heapless::Vec::new(),
+            capsules: heapless::Vec::new(),
+            total: 0.0,
+            known_margin: 0.0,
+        }
+    }
+
+    /// Adds a candidate posed as `capsules`; `known` when it is the
+    /// identified model of its arm, whose contact margin is `margin`.
+    fn add(
+        &mut self,
+        capsules: &[PosedCapsule],
+        weight: f32,
+        known: Option<f32>,
+    ) -> Result<(), ()> {
         let reach = Reach::of(capsules);
         let start = self.capsules.len();
         let pooled = start + capsules.len() <= STILL_CAPSULES
@@ -202,8 +231,12 @@ impl Still {
                 reach,
                 weight,
                 capsules: if pooled { range } else { None },
+                known: known.is_some(),
             })
             .map_err(|_| ())?;
+        if let Some(margin) = known {
+            self.known_margin = self.known_margin.max(margin);
+        }
         self.around = if self.each.len() == 1 {
             reach
         } else {
@@ -262,6 +295,37 @@ impl Still {
         }
         false
     }
+}
+
+impl Still {
+    /// Whether `capsules` (posed links of the moving arm, shrunk by its
+    /// margin) touch the identified model of a still arm, its capsules
+    /// shrunk by that arm's margin: a contact as sure as one with the world.
+    fn touches_known(&self, capsules: &[PosedCapsule]) -> bool {
+        let reach = Reach::of(capsules);
+        self.each
+            .iter()
+            .filter(|c| c.known && !c.reach.apart(&reach))
+            .filter_map(|c| c.capsules)
+            .any(|(start, len)| {
+                let (start, len) = (usize::from(start), usize::from(len));
+                let held = self.capsules.get(start..start + len).unwrap_or_default();
+                capsules.iter().any(|moving| {
+                    held.iter()
+                        .any(|held| capsules_touch_within(moving, held, -self.known_margin))
+                })
+            })
+    }
+}
+
+/// Scratch space of [`Exact::select`] lent to [`Exact::reposition`], so
+/// that the stack holds one of each.
+struct Scratch<'s> {
+    sample: &'s mut heapless::Vec<(usize, u8), MAX_SAMPLE>,
+    slices: &'s mut ArmSlices,
+    verdicts: &'s mut [Verdict; MAX_SAMPLE],
+    drawn: &'s mut StillDraw,
+    still: &'s mut Option<Still>,
 }
 
 /// What a candidate predicts for a motion.
@@ -479,6 +543,37 @@ impl<const E: usize> Exact<E> {
             .product()
     }
 
+    /// The models that differ from [`Exact::best`] in one arm's candidate
+    /// and have as few mismatches: those the tests could not tell from it.
+    pub fn tied<'s, S: ModelSpace>(&'s self, space: &'s S) -> impl Iterator<Item = Model> + 's {
+        let best: u64 = self
+            .factors
+            .iter()
+            .map(|f| f.best_index as u64 * f.weight)
+            .sum();
+        self.factors.iter().flat_map(move |factor| {
+            let others = best - factor.best_index as u64 * factor.weight;
+            self.levels(factor)
+                .filter(move |&(i, d)| d == 0 && i != factor.best_index)
+                .filter_map(move |(i, _)| space.unrank(others + i as u64 * factor.weight))
+        })
+    }
+
+    /// Whether every arm's candidate in `model` has as few mismatches as
+    /// the best of its arm: `model` is [`Exact::best`] or one the tests
+    /// could not tell from it.
+    pub fn ties_best<S: ModelSpace>(&self, space: &S, model: &Model) -> bool {
+        let Some(rank) = space.rank(model) else {
+            return false;
+        };
+        self.factors.iter().all(|factor| {
+            let index = (rank / factor.weight.max(1)) % factor.size.max(1) as u64;
+            self.scores
+                .get(factor.offset + index as usize)
+                .is_some_and(|&s| s == factor.best)
+        })
+    }
+
     /// The model made of each arm's best candidate (ties: the lowest rank).
     pub fn best<S: ModelSpace>(&self, space: &S) -> Option<Model> {
         let rank = self
@@ -639,13 +734,13 @@ impl<const E: usize> Exact<E> {
             if stack.advance(robot, world, pick.arm, &slots, shared, &motions) {
                 continue;
             }
-            let still = still.get_or_insert_with(|| Still {
-                around: Reach::of(&[]),
-                each: heapless::Vec::new(),
-                capsules: heapless::Vec::new(),
-                total: 0.0,
-            });
-            if still.add(&stack.capsules, self.weight(pick.level)).is_err() {
+            let still = still.get_or_insert_with(Still::new);
+            let known = (pick.level == 0 && self.arm_identified(a))
+                .then(|| self.contact_margin.get(a).copied().unwrap_or(0.0));
+            if still
+                .add(&stack.capsules, self.weight(pick.level), known)
+                .is_err()
+            {
                 break;
             }
         }
@@ -672,8 +767,6 @@ impl<const E: usize> Exact<E> {
         if open.is_empty() {
             open = (0..self.factors.len()).collect();
         }
-        let epsilon = self.params.flip_probability;
-        let noise = entropy(epsilon);
         let mut best = ExactTest {
             target: *q0,
             arm: open.first().copied().unwrap_or(0) as u8,
@@ -692,6 +785,7 @@ impl<const E: usize> Exact<E> {
         let mut verdicts = [Verdict::Free; MAX_SAMPLE];
         let mut end_verdicts = [Verdict::Free; MAX_SAMPLE];
         let mut drawn = StillDraw::new();
+        let mut still = None;
         for (turn, &arm) in open.iter().enumerate() {
             let Some(factor) = self.factors.get(arm) else {
                 continue;
@@ -707,7 +801,6 @@ impl<const E: usize> Exact<E> {
                     break;
                 }
             }
-            let mut still = None;
             self.draw_still(robot, arm, rng, &mut drawn);
             self.pose_still(space, robot, &screened, q0, &drawn, &mut still);
             let bounds = self.bounds(robot, arm);
@@ -722,7 +815,16 @@ impl<const E: usize> Exact<E> {
             for proposal in 0..share.max(1) {
                 let verdicts = verdicts.get_mut(..slices.len()).unwrap_or_default();
                 let target = if focused && proposal % 2 == 1 {
-                    focused_goal(&bounds, &screened, arm, &slices, q0, rng, verdicts)
+                    focused_goal(
+                        &bounds,
+                        &screened,
+                        arm,
+                        &slices,
+                        q0,
+                        still.as_ref(),
+                        rng,
+                        verdicts,
+                    )
                 } else {
                     propose(robot, arm, q0, step, rng)
                 };
@@ -737,26 +839,7 @@ impl<const E: usize> Exact<E> {
                     still.as_ref(),
                     verdicts,
                 );
-                let (mut touch, mut decided, mut uncertain) = (0.0f32, 0.0f32, 0.0f32);
-                for (&(_, level), verdict) in sample.iter().zip(verdicts.iter()) {
-                    let w = self.weight(level);
-                    match verdict {
-                        Verdict::Touches => {
-                            touch += w;
-                            decided += w;
-                        }
-                        Verdict::Free => decided += w,
-                        Verdict::Uncertain => uncertain += w,
-                    }
-                }
-                let total = decided + uncertain;
-                let gain = if decided > 0.0 {
-                    let p = touch / decided;
-                    let observed = p * (1.0 - epsilon) + (1.0 - p) * epsilon;
-                    (entropy(observed) - noise).max(0.0) * decided / total
-                } else {
-                    0.0
-                };
+                let (gain, touch, total) = self.information(&sample, verdicts);
                 // Where the motion leaves the arm: a candidate whose links end
                 // within the contact margin of something is uncertain for
                 // every motion from there. Needed for an informative motion,
@@ -821,13 +904,205 @@ impl<const E: usize> Exact<E> {
                 }
             }
         }
-        if best.gain <= 0.0
-            && let Some((_, test, _)) = escape
-        {
-            return test;
+        if best.gain <= 0.0 {
+            let mut scratch = Scratch {
+                sample: &mut sample,
+                slices: &mut slices,
+                verdicts: &mut verdicts,
+                drawn: &mut drawn,
+                still: &mut still,
+            };
+            if let Some(test) =
+                self.reposition(space, robot, &screened, q0, step, &open, rng, &mut scratch)
+            {
+                return test;
+            }
+            if let Some((_, test, _)) = escape {
+                return test;
+            }
         }
         best.gain = best.gain.max(0.0);
         best
+    }
+
+    /// The expected information of a motion about the candidates `sample`
+    /// whose verdicts are `verdicts`, discounted by the weight of the
+    /// uncertain ones; with the weight that predicts a touch, and the
+    /// weight of them all.
+    fn information(&self, sample: &[(usize, u8)], verdicts: &[Verdict]) -> (f32, f32, f32) {
+        let epsilon = self.params.flip_probability;
+        let (mut touch, mut decided, mut uncertain) = (0.0f32, 0.0f32, 0.0f32);
+        for (&(_, level), verdict) in sample.iter().zip(verdicts.iter()) {
+            let w = self.weight(level);
+            match verdict {
+                Verdict::Touches => {
+                    touch += w;
+                    decided += w;
+                }
+                Verdict::Free => decided += w,
+                Verdict::Uncertain => uncertain += w,
+            }
+        }
+        let total = decided + uncertain;
+        let gain = if decided > 0.0 {
+            let p = touch / decided;
+            let observed = p * (1.0 - epsilon) + (1.0 - p) * epsilon;
+            (entropy(observed) - entropy(epsilon)).max(0.0) * decided / total
+        } else {
+            0.0
+        };
+        (gain, touch, total)
+    }
+
+    /// When no motion of the arms not yet identified is informative: a
+    /// motion of an identified arm, free of contact by its model and clear
+    /// of the others' likely candidates, to where it is an obstacle that
+    /// tells them apart: of up to [`REPOSITIONS`] such motions, the one
+    /// after which the best of up to [`LOOKAHEAD`] motions of an open arm
+    /// is the most informative. They judge at most four tests' worth of
+    /// candidate paths (`4 · proposals · sample`): fewer motions when more
+    /// candidates are left. `None` when there is none, or no identified
+    /// arm.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
+    fn reposition<S: ModelSpace>(
+        &mut self,
+        space: &S,
+        robot: &Robot,
+        screened: &ScreenedWorld<'_>,
+        q0: &JointVector,
+        step: f32,
+        open: &[usize],
+        rng: &mut dyn Rng,
+        scratch: &mut Scratch<'_>,
+    ) -> Option<ExactTest> {
+        let mut chosen: Option<(f32, ExactTest)> = None;
+        let deepest = self.deepest_relevant();
+        let judged: usize = open
+            .iter()
+            .filter_map(|&arm| self.factors.get(arm))
+            .map(|factor| {
+                let likely = self.levels(factor).filter(|&(_, d)| d <= deepest).count();
+                likely.min(self.params.sample).min(MAX_SAMPLE)
+            })
+            .sum();
+        let budget = 4 * self.params.proposals * self.params.sample;
+        let lookahead = (budget / (REPOSITIONS * judged).max(1)).clamp(2, LOOKAHEAD);
+        let repositions = (budget / (lookahead * judged).max(1)).clamp(1, REPOSITIONS);
+        for mover in (0..self.factors.len()).filter(|a| !open.contains(a)) {
+            let factor = *self.factors.get(mover)?;
+            for _ in 0..repositions {
+                let target = propose(robot, mover, q0, step, rng);
+                // The identified model's path: free of the world, itself and
+                // the other arms' likely candidates.
+                scratch.slices.clear();
+                if scratch
+                    .slices
+                    .push(&Self::slice(
+                        space,
+                        robot,
+                        &factor,
+                        mover,
+                        factor.best_index,
+                    ))
+                    .is_err()
+                {
+                    return None;
+                }
+                self.draw_still(robot, mover, rng, scratch.drawn);
+                self.pose_still(space, robot, screened, q0, scratch.drawn, scratch.still);
+                let verdict = scratch.verdicts.get_mut(..1).unwrap_or_default();
+                predict_path(
+                    &self.bounds(robot, mover),
+                    screened,
+                    mover,
+                    scratch.slices,
+                    q0,
+                    &target,
+                    self.params.check_spacing,
+                    scratch.still.as_ref(),
+                    verdict,
+                );
+                if verdict.first() != Some(&Verdict::Free) {
+                    continue;
+                }
+                let mut next = 0.0f32;
+                for &arm in open {
+                    let Some(open_factor) = self.factors.get(arm).copied() else {
+                        continue;
+                    };
+                    self.likeliest(arm, self.params.sample, rng, scratch.sample);
+                    scratch.slices.clear();
+                    for &(index, _) in scratch.sample.iter() {
+                        if scratch
+                            .slices
+                            .push(&Self::slice(space, robot, &open_factor, arm, index))
+                            .is_err()
+                        {
+                            break;
+                        }
+                    }
+                    self.draw_still(robot, arm, rng, scratch.drawn);
+                    self.pose_still(
+                        space,
+                        robot,
+                        screened,
+                        &target,
+                        scratch.drawn,
+                        scratch.still,
+                    );
+                    let bounds = self.bounds(robot, arm);
+                    let verdicts = scratch
+                        .verdicts
+                        .get_mut(..scratch.slices.len())
+                        .unwrap_or_default();
+                    for proposal in 0..lookahead {
+                        let goal = if proposal % 2 == 1 {
+                            focused_goal(
+                                &bounds,
+                                screened,
+                                arm,
+                                scratch.slices,
+                                &target,
+                                scratch.still.as_ref(),
+                                rng,
+                                verdicts,
+                            )
+                        } else {
+                            propose(robot, arm, &target, step, rng)
+                        };
+                        predict_path(
+                            &bounds,
+                            screened,
+                            arm,
+                            scratch.slices,
+                            &target,
+                            &goal,
+                            self.params.check_spacing,
+                            scratch.still.as_ref(),
+                            verdicts,
+                        );
+                        next = next.max(self.information(scratch.sample, verdicts).0);
+                    }
+                }
+                if next > chosen.as_ref().map_or(0.0, |c| c.0) {
+                    let test = ExactTest {
+                        target,
+                        arm: mover as u8,
+                        gain: 0.0,
+                    };
+                    chosen = Some((next, test));
+                }
+            }
+        }
+        let (_, test) = chosen?;
+        // The still candidates the motion is judged against when observed.
+        self.draw_still(robot, usize::from(test.arm), rng, scratch.drawn);
+        self.still.clear();
+        if self.still.extend_from_slice(scratch.drawn).is_err() {
+            self.still.clear();
+        }
+        Some(test)
     }
 
     /// Scores the moving arm's live candidates on the test `test` made from
@@ -948,15 +1223,18 @@ fn shared_prefix(a: &[Slot], b: &[Slot]) -> usize {
 }
 
 /// A configuration of arm `arm` at which two of the few `slices` left
-/// disagree: the first of [`FOCUS_DRAWS`] uniform draws where one surely
-/// touches and another is surely free, else the last draw. The motion to it
-/// is judged like any other.
+/// disagree (with the world, or with the `still` arms' identified models):
+/// the first of [`FOCUS_DRAWS`] uniform draws where one surely touches and
+/// another is surely free, else the last draw. The motion to it is judged
+/// like any other.
+#[allow(clippy::too_many_arguments)]
 fn focused_goal(
     bounds: &Bounds,
     world: &ScreenedWorld<'_>,
     arm: usize,
     slices: &ArmSlices,
     q0: &JointVector,
+    still: Option<&Still>,
     rng: &mut dyn Rng,
     verdicts: &mut [Verdict],
 ) -> JointVector {
@@ -964,7 +1242,7 @@ fn focused_goal(
     for _ in 0..FOCUS_DRAWS {
         goal = random_goal(bounds.robot, arm, q0, rng);
         predict_path(
-            bounds, world, arm, slices, &goal, &goal, 1.0, None, verdicts,
+            bounds, world, arm, slices, &goal, &goal, 1.0, still, verdicts,
         );
         if verdicts.contains(&Verdict::Touches) && verdicts.contains(&Verdict::Free) {
             break;
@@ -1064,15 +1342,18 @@ fn predict_path(
         *half = 0.5 * libm::fabsf(b - a) / points as f32;
     }
     let graded = |margin| GradedMargin { margin, half_steps };
-    path.sweep(graded(bounds.margin), still, grown);
+    path.sweep(graded(bounds.margin), Near(still), grown);
+    // Shrunk, the slices that touch grown, and those near a still arm's
+    // identified model: touching it counts as touching the world.
+    let known = still.filter(|s| s.each.iter().any(|c| c.known));
     let mut shrunk = [Contact::Skip; MAX_SAMPLE];
     let shrunk = shrunk.get_mut(..slices.len()).unwrap_or_default();
     for (s, g) in shrunk.iter_mut().zip(grown.iter()) {
-        if *g == Contact::Touches {
+        if *g == Contact::Touches || (*g == Contact::Near && known.is_some()) {
             *s = Contact::Clear;
         }
     }
-    path.sweep(graded(-bounds.margin), None, shrunk);
+    path.sweep(graded(-bounds.margin), Known(known), shrunk);
     for ((verdict, g), s) in out.iter_mut().zip(grown.iter()).zip(shrunk.iter()) {
         *verdict = match (g, s) {
             (_, Contact::Touches) => Verdict::Touches,
@@ -1081,6 +1362,16 @@ fn predict_path(
         };
     }
 }
+
+/// How a sweep treats the still arms: capsules near their likely
+/// candidates are `Near`, or capsules that touch their identified models
+/// touch.
+#[derive(Clone, Copy)]
+enum StillUse<'s> {
+    Near(Option<&'s Still>),
+    Known(Option<&'s Still>),
+}
+use StillUse::{Known, Near};
 
 /// What one sweep along a path found for a slice.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -1110,7 +1401,7 @@ impl Path<'_, '_> {
     /// by `graded.margin` (shrunk when negative), graded along the arm: a
     /// slice that touches at a point is not posed at the later ones.
     #[inline(never)]
-    fn sweep(&self, graded: GradedMargin, still: Option<&Still>, found: &mut [Contact]) {
+    fn sweep(&self, graded: GradedMargin, still: StillUse<'_>, found: &mut [Contact]) {
         let Some(mount) = self.robot.arms().get(self.arm).map(|a| a.mount) else {
             return;
         };
@@ -1145,13 +1436,17 @@ impl Path<'_, '_> {
                     &motions,
                 );
                 previous = slots;
-                if touches {
-                    *contact = Contact::Touches;
-                } else if *contact != Contact::Near
-                    && let Some(still) = still
-                    && still.near(&stack.capsules)
-                {
-                    *contact = Contact::Near;
+                match still {
+                    _ if touches => *contact = Contact::Touches,
+                    Known(Some(still)) if still.touches_known(&stack.capsules) => {
+                        *contact = Contact::Touches;
+                    }
+                    Near(Some(still))
+                        if *contact != Contact::Near && still.near(&stack.capsules) =>
+                    {
+                        *contact = Contact::Near;
+                    }
+                    _ => {}
                 }
             }
         }

@@ -173,6 +173,33 @@ fn posterior_follows_the_mismatches_and_far_candidates_are_dropped() {
 }
 
 #[test]
+fn the_models_tied_with_the_best_differ_from_it_in_one_arm() {
+    let robot = testing::robot(2, 3);
+    let space = OrderSpace::new(&robot).unwrap();
+    let mut exact = Exact::<12>::new(&space, &robot, ExactParams::DEFAULT).unwrap();
+    // Arm 0: candidates 1 and 4 without a mismatch; arm 1: candidate 2 alone.
+    for (i, score) in exact.scores.iter_mut().enumerate() {
+        *score = match i {
+            1 | 4 | 8 => 0,
+            _ => 2,
+        };
+    }
+    exact.rescore(0);
+    exact.rescore(1);
+    let best = exact.best(&space).unwrap();
+    assert_eq!(space.rank(&best), Some(6 + 2));
+    let tied: std::vec::Vec<u64> = exact
+        .tied(&space)
+        .map(|m| space.rank(&m).unwrap())
+        .collect();
+    assert_eq!(tied, [4 * 6 + 2]);
+    assert!(exact.ties_best(&space, &best));
+    assert!(exact.ties_best(&space, &space.unrank(4 * 6 + 2).unwrap()));
+    assert!(!exact.ties_best(&space, &space.unrank(4 * 6 + 3).unwrap()));
+    assert!(!exact.ties_best(&space, &space.unrank(0).unwrap()));
+}
+
+#[test]
 fn the_same_seed_gives_the_same_tests() {
     let robot = testing::arm4();
     let space = OrderSpace::new(&robot).unwrap();
@@ -293,4 +320,54 @@ fn identifies_the_orders_of_three_arms() {
         assert_eq!(outcome.fittest, truth);
         std::println!("truth {truth}: {} tests", outcome.tests);
     }
+}
+
+fn posed_capsule(a: [f32; 3], b: [f32; 3], radius: f32) -> PosedCapsule {
+    use crate::geometry::{Capsule, Point};
+    let capsule = Capsule {
+        a: Point::new(a[0], a[1], a[2]),
+        b: Point::new(b[0], b[1], b[2]),
+        radius,
+    };
+    PosedCapsule {
+        bound: capsule.bounding_sphere(),
+        capsule,
+        arm: 1,
+        position: 0,
+    }
+}
+
+#[test]
+fn only_an_identified_still_arm_is_touched_for_sure_and_only_beyond_its_margin() {
+    // Two still candidates side by side along x, 1 m apart: the identified
+    // model of its arm (margin 0.02) at y = 0, a rival at y = 1.
+    let mut still = Still::new();
+    let known = [posed_capsule([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.05)];
+    let rival = [posed_capsule([0.0, 1.0, 0.0], [1.0, 1.0, 0.0], 0.05)];
+    still.add(&known, 1.0, Some(0.02)).unwrap();
+    still.add(&rival, 0.5, None).unwrap();
+    // A moving capsule of radius 0.05 parallel to each, at a gap `gap`.
+    let beside = |y: f32, gap: f32| {
+        [posed_capsule(
+            [0.0, y + 0.1 + gap, 0.0],
+            [1.0, y + 0.1 + gap, 0.0],
+            0.05,
+        )]
+    };
+    assert!(
+        still.touches_known(&beside(0.0, -0.03)),
+        "into the known model beyond its margin"
+    );
+    assert!(
+        !still.touches_known(&beside(0.0, -0.01)),
+        "within its margin: not for sure"
+    );
+    assert!(!still.touches_known(&beside(0.0, 0.01)), "apart");
+    assert!(
+        !still.touches_known(&beside(1.0, -0.03)),
+        "into the rival: not for sure"
+    );
+    // Where it is not sure, the candidate is near: uncertain, not scored.
+    assert!(still.near(&beside(0.0, -0.01)));
+    assert!(!still.near(&beside(0.0, 0.01)));
 }

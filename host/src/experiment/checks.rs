@@ -174,6 +174,7 @@ pub(crate) mod tests {
             tests_median: 1200.0,
             tests_max: 1500,
             indistinguishable: 0,
+            indistinguishable_truth_left: 0,
             confident_fired: 0,
             confident_agreed: 0,
             reexamined: 0,

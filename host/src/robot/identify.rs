@@ -83,6 +83,9 @@ pub struct IdentifyReport {
     pub model: Model,
     /// Whether the confident stop rule fired.
     pub confident: bool,
+    /// Models the tests could not tell from `model` (exact strategy): each
+    /// differs from it in one arm and has as few mismatches.
+    pub tied: Vec<Model>,
     pub discovery: Discovery,
     /// The start readings, in module order.
     pub start: JointVector,
@@ -260,10 +263,19 @@ pub fn identify(
     let summary = session.finish();
     let confident = outcome.reason == StopReason::Confident;
     let model = outcome.confident.map_or(outcome.fittest, |(_, m)| m);
+    let tied = if confident {
+        Vec::new()
+    } else {
+        identifier
+            .exact()
+            .map(|exact| exact.tied(&problem.space).collect())
+            .unwrap_or_default()
+    };
     Ok(IdentifyReport {
         outcome,
         model,
         confident,
+        tied,
         discovery,
         start,
         seed,
