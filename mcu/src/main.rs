@@ -65,7 +65,7 @@ mod problems {
             })
         }
     }
-    include!(concat!(env!("OUT_DIR"), "/problems.rs"));
+    include!("../generated/problems.rs");
 }
 
 use bodyschema_core::evolve::BankKey;

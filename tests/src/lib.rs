@@ -4,7 +4,10 @@
 //! sniffer that records every frame, a garbage injector).
 //!
 //! These are test helpers: a failure panics, which fails the test.
+//! [`mcu_problems`] writes the firmware's problems from the configs.
 #![allow(clippy::panic, clippy::unwrap_used, clippy::expect_used)]
+
+pub mod mcu_problems;
 
 use bodyschema_core::kinematics::Model;
 use bodyschema_core::wire::{Message, NodeId};

@@ -6,6 +6,7 @@ mod bad_input;
 mod loopback_bus_faults;
 mod loopback_faults;
 mod loopback_identify;
+mod mcu_problems;
 mod socketcan_errors;
 mod statistical;
 mod vcan;
