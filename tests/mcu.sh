@@ -82,6 +82,8 @@ for i in "${!runs[@]}"; do
             -icount shift=0 -semihosting-config enable=on,target=native \
             -kernel "$elf" -append "$words" >"$logs/$i.log" 2>&1 && status=0 || status=$?
         echo "$status" >"$logs/$i.status"
+        # The CPU time (user + sys) of qemu: this subshell's children.
+        times >"$logs/$i.times"
     ) &
 done
 wait
@@ -121,13 +123,14 @@ for i in "${!runs[@]}"; do
     fi
     [ "$status" -eq 0 ] || [ "$truth" = false ] || verdicts+=("exit status $status")
     ms=$(awk -v n="$selection" 'BEGIN { printf "%.0f", n / 168e3 }')
+    cpu=$(awk 'NR == 2 { t = 0; for (i = 1; i <= 2; i++) { split($i, a, /[ms]/); t += a[1] * 60 + a[2] } printf "%.0f", t }' "$logs/$i.times")
     verdict="ok"
     if [ ${#verdicts[@]} -gt 0 ]; then
         verdict="FAIL: $(IFS=,; echo "${verdicts[*]}")"
         failed=1
         failures=$((failures + 1))
     fi
-    echo "mcu: $problem $strategy $robot: tests $tests ($reason), truth $truth, RAM $ram_static static + $stack stack (build $stack_build) = $ram B, flash $flash B, selection max $selection instr (~${ms} ms at 168 MHz), mean $mean: $verdict"
+    echo "mcu: $problem $strategy $robot: tests $tests ($reason), truth $truth, RAM $ram_static static + $stack stack (build $stack_build) = $ram B, flash $flash B, selection max $selection instr (~${ms} ms at 168 MHz), mean $mean, qemu $cpu s CPU: $verdict"
     objects+=("{\"problem\": \"$problem\", \"strategy\": \"$strategy\", \"robot\": \"$robot\", \"seed\": 1, \"run\": \"${extra:-whole}\", \"reason\": \"$reason\", \"identified_truth\": $truth, \"tests\": $tests, \"ram_static_bytes\": $ram_static, \"stack_peak_bytes\": $stack, \"stack_build_bytes\": $stack_build, \"flash_bytes\": $flash, \"selection_instructions\": $selection, \"selection_instructions_mean\": $mean, \"identified\": \"$(field identified "$line")\", \"truth\": \"$(field truth "$line")\"}")
 done
 
