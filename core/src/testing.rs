@@ -1,7 +1,7 @@
 //! Small robots and worlds for the unit tests.
 
 use crate::geometry::{Capsule, Cuboid, HalfSpace, Point, Pose, Vector};
-use crate::kinematics::{Arm, Axis, Joint, JointKind, Link, Module, Robot};
+use crate::kinematics::{Arm, Axis, Joint, JointKind, Link, Module, PosedCapsule, Robot};
 use crate::world::{Shape, World};
 
 /// A planar-ish arm of `n` modules, each a 0.3 m link along its z axis,
@@ -320,4 +320,19 @@ pub fn families(
         }
     }
     models
+}
+
+/// A capsule from `a` to `b` of `radius`, posed as a link of arm 0.
+pub fn posed_capsule(a: [f32; 3], b: [f32; 3], radius: f32) -> PosedCapsule {
+    let capsule = Capsule {
+        a: Point::new(a[0], a[1], a[2]),
+        b: Point::new(b[0], b[1], b[2]),
+        radius,
+    };
+    PosedCapsule {
+        bound: capsule.bounding_sphere(),
+        capsule,
+        arm: 0,
+        position: 0,
+    }
 }

@@ -1,7 +1,7 @@
 use super::*;
 use crate::geometry::{Capsule, Cuboid, HalfSpace, Point, Pose, Sphere, Vector};
 use crate::kinematics::{Arm, Axis, JointVector, Robot};
-use crate::testing::{self, q};
+use crate::testing::{self, posed_capsule, q};
 use crate::world::Shape;
 
 const R: f32 = 0.03;
@@ -316,20 +316,6 @@ fn the_box_screen_answers_as_the_plain_tests() {
         touching > 10_000 && near > 20_000 && screened > 3_000,
         "premise: {touching} touching, {near} near, {screened} of {bound_passed} screened"
     );
-}
-
-fn posed_capsule(a: [f32; 3], b: [f32; 3], radius: f32) -> PosedCapsule {
-    let capsule = Capsule {
-        a: Point::new(a[0], a[1], a[2]),
-        b: Point::new(b[0], b[1], b[2]),
-        radius,
-    };
-    PosedCapsule {
-        bound: capsule.bounding_sphere(),
-        capsule,
-        arm: 0,
-        position: 0,
-    }
 }
 
 #[test]

@@ -63,6 +63,14 @@ fn run_arm4(truth: Model, seed: u64) -> crate::identify::Outcome {
         None,
     )
     .unwrap();
+    run_to_end(&mut identifier, &mut plant)
+}
+
+/// Drives `identifier` on `plant` until it finishes; its outcome.
+fn run_to_end<const P: usize, const B: usize, const E: usize>(
+    identifier: &mut Identifier<OrderSpace, P, B, E>,
+    plant: &mut Plant,
+) -> crate::identify::Outcome {
     loop {
         match identifier.next_action() {
             Action::MoveTo(target) => {
@@ -306,15 +314,7 @@ fn identifies_the_orders_of_three_arms() {
             None,
         )
         .unwrap();
-        let outcome = loop {
-            match identifier.next_action() {
-                Action::MoveTo(target) => {
-                    let moved = plant.execute(&target);
-                    identifier.observe(moved.collided, &moved.reading).unwrap();
-                }
-                Action::Finished(outcome) => break outcome,
-            }
-        };
+        let outcome = run_to_end(&mut identifier, &mut plant);
         assert_eq!(outcome.strategy, Strategy::Exact);
         assert_eq!(outcome.reason, StopReason::Confident, "truth {truth}");
         assert_eq!(outcome.fittest, truth);
@@ -322,25 +322,11 @@ fn identifies_the_orders_of_three_arms() {
     }
 }
 
-fn posed_capsule(a: [f32; 3], b: [f32; 3], radius: f32) -> PosedCapsule {
-    use crate::geometry::{Capsule, Point};
-    let capsule = Capsule {
-        a: Point::new(a[0], a[1], a[2]),
-        b: Point::new(b[0], b[1], b[2]),
-        radius,
-    };
-    PosedCapsule {
-        bound: capsule.bounding_sphere(),
-        capsule,
-        arm: 1,
-        position: 0,
-    }
-}
-
 #[test]
 fn only_an_identified_still_arm_is_touched_for_sure_and_only_beyond_its_margin() {
     // Two still candidates side by side along x, 1 m apart: the identified
     // model of its arm (margin 0.02) at y = 0, a rival at y = 1.
+    use crate::testing::posed_capsule;
     let mut still = Still::new();
     let known = [posed_capsule([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.05)];
     let rival = [posed_capsule([0.0, 1.0, 0.0], [1.0, 1.0, 0.0], 0.05)];
