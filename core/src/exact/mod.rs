@@ -246,6 +246,25 @@ impl Still {
         Ok(())
     }
 
+    /// Whether `capsules` (posed links of the moving arm, shrunk by its
+    /// margin) touch the identified model of a still arm, its capsules
+    /// shrunk by that arm's margin: a contact as sure as one with the world.
+    fn touches_known(&self, capsules: &[PosedCapsule]) -> bool {
+        let reach = Reach::of(capsules);
+        self.each
+            .iter()
+            .filter(|c| c.known && !c.reach.apart(&reach))
+            .filter_map(|c| c.capsules)
+            .any(|(start, len)| {
+                let (start, len) = (usize::from(start), usize::from(len));
+                let held = self.capsules.get(start..start + len).unwrap_or_default();
+                capsules.iter().any(|moving| {
+                    held.iter()
+                        .any(|held| capsules_touch_within(moving, held, -self.known_margin))
+                })
+            })
+    }
+
     /// Whether the candidates that `capsules` (posed links of the moving
     /// arm) may touch weigh at least [`NEAR_SHARE`] of them all: those whose
     /// capsules touch them, or, for those not pooled, whose box does.
@@ -294,27 +313,6 @@ impl Still {
             }
         }
         false
-    }
-}
-
-impl Still {
-    /// Whether `capsules` (posed links of the moving arm, shrunk by its
-    /// margin) touch the identified model of a still arm, its capsules
-    /// shrunk by that arm's margin: a contact as sure as one with the world.
-    fn touches_known(&self, capsules: &[PosedCapsule]) -> bool {
-        let reach = Reach::of(capsules);
-        self.each
-            .iter()
-            .filter(|c| c.known && !c.reach.apart(&reach))
-            .filter_map(|c| c.capsules)
-            .any(|(start, len)| {
-                let (start, len) = (usize::from(start), usize::from(len));
-                let held = self.capsules.get(start..start + len).unwrap_or_default();
-                capsules.iter().any(|moving| {
-                    held.iter()
-                        .any(|held| capsules_touch_within(moving, held, -self.known_margin))
-                })
-            })
     }
 }
 

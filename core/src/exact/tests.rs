@@ -39,10 +39,19 @@ type Small<const E: usize> = Identifier<OrderSpace, 12, 512, E>;
 
 /// Runs arm4 with `truth` to the end; the outcome.
 fn run_arm4(truth: Model, seed: u64) -> crate::identify::Outcome {
-    let robot = testing::arm4();
-    let world = testing::arm4_world();
-    let start = JointVector::zeros(4).unwrap();
-    let space = OrderSpace::new(&robot).unwrap();
+    run_order::<64>(&testing::arm4(), &testing::arm4_world(), truth, seed)
+}
+
+/// Runs the order problem of `robot` in `world` from all joints at zero,
+/// with `truth`, to the end; the outcome.
+fn run_order<const E: usize>(
+    robot: &Robot,
+    world: &World,
+    truth: Model,
+    seed: u64,
+) -> crate::identify::Outcome {
+    let start = JointVector::zeros(robot.modules().len()).unwrap();
+    let space = OrderSpace::new(robot).unwrap();
     let mut plant = Plant::new(
         robot.clone(),
         world.clone(),
@@ -53,9 +62,9 @@ fn run_arm4(truth: Model, seed: u64) -> crate::identify::Outcome {
         seed,
     )
     .unwrap();
-    let mut identifier = Small::<64>::new(
-        robot,
-        world,
+    let mut identifier = Small::<E>::new(
+        robot.clone(),
+        world.clone(),
         space,
         params(Strategy::Exact),
         start,
@@ -63,14 +72,6 @@ fn run_arm4(truth: Model, seed: u64) -> crate::identify::Outcome {
         None,
     )
     .unwrap();
-    run_to_end(&mut identifier, &mut plant)
-}
-
-/// Drives `identifier` on `plant` until it finishes; its outcome.
-fn run_to_end<const P: usize, const B: usize, const E: usize>(
-    identifier: &mut Identifier<OrderSpace, P, B, E>,
-    plant: &mut Plant,
-) -> crate::identify::Outcome {
     loop {
         match identifier.next_action() {
             Action::MoveTo(target) => {
@@ -290,31 +291,10 @@ fn identifies_the_orders_of_three_arms() {
     let (robot, world) = three_arm4();
     let space = OrderSpace::new(&robot).unwrap();
     assert_eq!(space.arm_sizes().as_slice(), &[24, 24, 24]);
-    let start = JointVector::zeros(12).unwrap();
     // Six truths spread over the 24^3 ranks, every arm's digit changing.
     for k in 0..6 {
         let truth = space.unrank(k * 5_000 % space.size()).unwrap();
-        let mut plant = Plant::new(
-            robot.clone(),
-            world.clone(),
-            truth,
-            start,
-            0.01,
-            SensorPdf::Uniform,
-            k,
-        )
-        .unwrap();
-        let mut identifier = Identifier::<OrderSpace, 12, 512, 72>::new(
-            robot.clone(),
-            world.clone(),
-            space.clone(),
-            params(Strategy::Exact),
-            start,
-            k,
-            None,
-        )
-        .unwrap();
-        let outcome = run_to_end(&mut identifier, &mut plant);
+        let outcome = run_order::<72>(&robot, &world, truth, k);
         assert_eq!(outcome.strategy, Strategy::Exact);
         assert_eq!(outcome.reason, StopReason::Confident, "truth {truth}");
         assert_eq!(outcome.fittest, truth);
