@@ -1,7 +1,7 @@
 //! The fixed capacities of the robot description and the world.
 //!
-//! The population, the model bank and the exact strategy's candidates are
-//! const generics of the identifier. The bounds of a test's work sit with
+//! The population and the model bank are const generics of the
+//! identifier, the exact strategy's store of scores a type parameter. The bounds of a test's work sit with
 //! the code they size: Algorithm 1's samples, path checks and pose pool in
 //! [`crate::select`] ([`MAX_SAMPLES`](crate::select::MAX_SAMPLES),
 //! [`MAX_PATH_CHECKS`](crate::select::MAX_PATH_CHECKS),

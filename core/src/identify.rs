@@ -11,7 +11,7 @@
 //! evolution strategy with Algorithm 1, and [`Strategy::Exact`]
 //! ([`crate::exact`]), which scores every candidate of each arm over every
 //! test and falls back to the paper's method for spaces too large for its
-//! capacity `E`.
+//! store of scores `T`.
 //!
 //! Stop rules, both always evaluated and reported, at the end of each
 //! iteration:
@@ -23,7 +23,7 @@
 //!   after every test).
 
 use crate::evolve::{BankKey, EvolutionStats, ModelBank, Population, evolve};
-use crate::exact::{Exact, ExactTest};
+use crate::exact::{Exact, ExactTest, Scores};
 use crate::kinematics::{JointVector, Model, PosedRobot, Robot};
 pub use crate::params::{PaperProblem, Parameter, Params};
 use crate::select::{Selection, select_test};
@@ -211,25 +211,26 @@ impl<const P: usize> Pending<P> {
 /// takes the larger of the two, not their sum.
 #[derive(Clone, Debug)]
 #[allow(clippy::large_enum_variant)] // no heap to box the larger one in
-enum Search<const B: usize, const E: usize, K> {
+enum Search<const B: usize, T, K> {
     /// Built by [`Identifier::unseeded`]: neither yet.
     Unseeded,
     Paper(ModelBank<B, K>),
-    Exact(Exact<E>),
+    Exact(Exact<T>),
 }
 
 /// The identifier for a population of at most `P` models and a bank of `B`
-/// ranks stored as `K` (the paper's strategy), or `E` candidates over all
-/// arms (the exact one).
+/// ranks stored as `K` (the paper's strategy), or the scores of every
+/// candidate over all arms in `T` (the exact one; a [`heapless::Vec`] of
+/// `u8` holds as many as its capacity).
 #[derive(Clone, Debug)]
-pub struct Identifier<S, const P: usize, const B: usize, const E: usize, K = u64> {
+pub struct Identifier<S, const P: usize, const B: usize, T, K = u64> {
     robot: Robot,
     world: World,
     space: S,
     params: Params,
     truth: Option<Model>,
     population: Population<P>,
-    search: Search<B, E, K>,
+    search: Search<B, T, K>,
     rng: Xoshiro256PlusPlus,
     scratch: PosedRobot,
     q0: JointVector,
@@ -246,8 +247,8 @@ pub struct Identifier<S, const P: usize, const B: usize, const E: usize, K = u64
     evolution: EvolutionStats,
 }
 
-impl<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>
-    Identifier<S, P, B, E, K>
+impl<S: ModelSpace, const P: usize, const B: usize, T: Scores, K: BankKey>
+    Identifier<S, P, B, T, K>
 {
     /// A new run from the start configuration `start`. `truth` is the hidden
     /// true model, known only in simulation.
@@ -613,7 +614,7 @@ impl<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>
     }
 
     /// The exact strategy's scores, when it runs.
-    pub fn exact(&self) -> Option<&Exact<E>> {
+    pub fn exact(&self) -> Option<&Exact<T>> {
         match &self.search {
             Search::Exact(exact) => Some(exact),
             Search::Paper(_) | Search::Unseeded => None,

@@ -16,7 +16,7 @@
 //! so refusals stay covered.
 #![no_main]
 
-use bodyschema_core::exact::{MAX_PROPOSALS, MAX_SAMPLE};
+use bodyschema_core::exact::{InlineScores, MAX_PROPOSALS, MAX_SAMPLE};
 use bodyschema_core::identify::{Action, Identifier, StopRule, Strategy};
 use bodyschema_core::kinematics::JointVector;
 use bodyschema_core::space::ModelSpace;
@@ -25,7 +25,7 @@ use bodyschema_host::space::AnySpace;
 use libfuzzer_sys::fuzz_target;
 use std::sync::OnceLock;
 
-type Small = Identifier<AnySpace, 64, 2048, 1024>;
+type Small = Identifier<AnySpace, 64, 2048, InlineScores<1024>>;
 
 /// Most observations fed to one identifier.
 const STEPS: usize = 16;

@@ -69,6 +69,7 @@ mod problems {
 }
 
 use bodyschema_core::evolve::BankKey;
+use bodyschema_core::exact::InlineScores;
 use bodyschema_core::identify::{
     Action, Error as IdentifierError, Identifier, Outcome, Params, StopRule, Strategy,
 };
@@ -326,14 +327,14 @@ type OrderIdentifier = Identifier<
     problems::order::Space,
     { problems::order::POPULATION },
     { problems::order::BANK },
-    { problems::order::EXACT },
+    InlineScores<{ problems::order::EXACT }>,
     problems::order::Key,
 >;
 type AxesIdentifier = Identifier<
     problems::axes::Space,
     { problems::axes::POPULATION },
     { problems::axes::BANK },
-    { problems::axes::EXACT },
+    InlineScores<{ problems::axes::EXACT }>,
     problems::axes::Key,
 >;
 
@@ -375,7 +376,7 @@ fn build<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankK
     start: JointVector,
     seed: u64,
     truth: Model,
-) -> Result<&'static mut Identifier<S, P, B, E, K>, &'static str> {
+) -> Result<&'static mut Identifier<S, P, B, InlineScores<E>, K>, &'static str> {
     let parts = problem.parts()?;
     let built = arena::place(|| {
         Identifier::unseeded(
@@ -442,7 +443,7 @@ impl PlantSetup {
 /// The identifier against the core's plant, called directly.
 #[inline(never)]
 fn drive_plant<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>(
-    identifier: &mut Identifier<S, P, B, E, K>,
+    identifier: &mut Identifier<S, P, B, InlineScores<E>, K>,
     plant: &PlantSetup,
     clock: &Clock,
     progress: bool,
@@ -457,7 +458,7 @@ fn drive_plant<S: ModelSpace, const P: usize, const B: usize, const E: usize, K:
 /// in-memory CAN bus.
 #[inline(never)]
 fn drive_can<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>(
-    identifier: &mut Identifier<S, P, B, E, K>,
+    identifier: &mut Identifier<S, P, B, InlineScores<E>, K>,
     plant: &PlantSetup,
     clock: &Clock,
     progress: bool,
@@ -472,7 +473,7 @@ fn drive_can<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: B
 /// Runs the identifier against `joints` to the end, timing each test
 /// selection (the `next_action` that computes a new move).
 fn drive<S: ModelSpace, const P: usize, const B: usize, const E: usize, K: BankKey>(
-    identifier: &mut Identifier<S, P, B, E, K>,
+    identifier: &mut Identifier<S, P, B, InlineScores<E>, K>,
     joints: &mut impl Joints,
     clock: &Clock,
     progress: bool,
@@ -567,7 +568,7 @@ fn report(
 /// The sizes on the target of what the RAM holds (`sizes=1`).
 fn print_sizes() {
     use bodyschema_core::evolve::{ModelBank, Population};
-    use bodyschema_core::exact::Exact;
+    use bodyschema_core::exact::{Exact, InlineScores};
     use bodyschema_core::kinematics::PosedRobot;
     use problems::{axes, order};
     hprintln!(
@@ -578,8 +579,8 @@ fn print_sizes() {
         size_of::<Population<{ axes::POPULATION }>>(),
         size_of::<ModelBank<{ order::BANK }, order::Key>>(),
         size_of::<ModelBank<{ axes::BANK }, axes::Key>>(),
-        size_of::<Exact<{ order::EXACT }>>(),
-        size_of::<Exact<{ axes::EXACT }>>(),
+        size_of::<Exact<InlineScores<{ order::EXACT }>>>(),
+        size_of::<Exact<InlineScores<{ axes::EXACT }>>>(),
         size_of::<Robot>(),
         size_of::<World>(),
         size_of::<PosedRobot>(),

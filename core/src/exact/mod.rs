@@ -50,8 +50,8 @@
 //! in a row with no informative motion, the
 //! candidates left are [`Exact::stuck`]: indistinguishable by contact.
 //!
-//! Memory: one byte per candidate of every arm (`E` in all: 10,080 for
-//! the Baxter order problem, 2,916 for its axes) plus which still
+//! Memory: one byte per candidate of every arm (10,080 for the Baxter
+//! order problem, 2,916 for its axes), in a [`Scores`] store, plus which still
 //! candidates the chosen test drew (a [`StillPick`] each, 2 KB on a 32-bit
 //! target); [`Exact::select`] and [`Exact::observe`] pose them on the stack
 //! (a [`Still`], about 11 KB: a box and a weight each, and
@@ -70,8 +70,10 @@ use crate::random::{below, uniform};
 use crate::space::ModelSpace;
 use crate::world::World;
 use rand_core::Rng;
+pub use scores::{InlineScores, Scores};
 use slices::ArmSlices;
 
+mod scores;
 mod slices;
 
 /// Most candidates a proposal is judged on, and the chunk in which an
@@ -337,10 +339,10 @@ enum Verdict {
 
 type Slice = heapless::Vec<Slot, MAX_MODULES>;
 
-/// Per-arm scores of every candidate, for up to `E` candidates in all.
+/// Per-arm scores of every candidate, kept in `T`.
 #[derive(Clone, Debug)]
-pub struct Exact<const E: usize> {
-    scores: heapless::Vec<u8, E>,
+pub struct Exact<T> {
+    scores: T,
     factors: heapless::Vec<Factor, MAX_ARMS>,
     params: ExactParams,
     /// ρ^d for d = 0..=margin.
@@ -361,20 +363,20 @@ fn entropy(p: f32) -> f32 {
     h(p) + h(1.0 - p)
 }
 
-impl<const E: usize> Exact<E> {
+impl<T: Scores> Exact<T> {
     /// Scores for `space`, or `None` when it is not a product over the
-    /// robot's arms or has more than `E` candidates over all arms.
+    /// robot's arms or has more candidates over all arms than `T` holds.
     pub fn new<S: ModelSpace>(space: &S, robot: &Robot, params: ExactParams) -> Option<Self> {
         let mut exact = Self::empty(params);
         exact.init(space, robot).then_some(exact)
     }
 
     /// No candidates yet: [`Exact::init`] sets them up where the value
-    /// lives (the scores are `E` bytes, too many to build and then move on
-    /// a small stack).
+    /// lives (in place, the scores are a byte per candidate, too many to
+    /// build and then move on a small stack).
     pub(crate) fn empty(params: ExactParams) -> Self {
         Exact {
-            scores: heapless::Vec::new(),
+            scores: T::default(),
             factors: heapless::Vec::new(),
             params,
             weights: [0.0; 32],
@@ -387,7 +389,7 @@ impl<const E: usize> Exact<E> {
 
     /// Zero scores for every candidate of `space`; `false` (and nothing
     /// usable) when it is not a product over the robot's arms or has more
-    /// than `E` candidates over all arms.
+    /// candidates over all arms than `T` holds.
     pub(crate) fn init<S: ModelSpace>(&mut self, space: &S, robot: &Robot) -> bool {
         let params = self.params;
         let sizes = space.arm_sizes();
@@ -400,9 +402,7 @@ impl<const E: usize> Exact<E> {
         else {
             return false;
         };
-        if total > E as u64
-            || sizes.iter().try_fold(1u64, |p, &s| p.checked_mul(s)) != Some(space.size())
-        {
+        if sizes.iter().try_fold(1u64, |p, &s| p.checked_mul(s)) != Some(space.size()) {
             return false;
         }
         self.factors.clear();
@@ -422,8 +422,7 @@ impl<const E: usize> Exact<E> {
             }
             offset += size as usize;
         }
-        self.scores.clear();
-        if self.scores.resize(offset, 0).is_err() {
+        if usize::try_from(total) != Ok(offset) || !self.scores.reset(offset, 0) {
             return false;
         }
         let rho = params.flip_probability / (1.0 - params.flip_probability);
@@ -467,7 +466,7 @@ impl<const E: usize> Exact<E> {
 
     /// Candidates scored, over all arms.
     pub fn candidates(&self) -> usize {
-        self.scores.len()
+        self.scores.as_slice().len()
     }
 
     /// Whether the last `patience` tests found no motion that tells the
@@ -491,6 +490,7 @@ impl<const E: usize> Exact<E> {
     fn levels(&self, factor: &Factor) -> impl Iterator<Item = (usize, u8)> + '_ {
         let scores = self
             .scores
+            .as_slice()
             .get(factor.offset..factor.offset + factor.size)
             .unwrap_or_default();
         let best = factor.best;
@@ -525,7 +525,7 @@ impl<const E: usize> Exact<E> {
     /// and of that arm's best.
     pub fn mismatches(&self, arm: usize, index: usize) -> Option<(u8, u8)> {
         let factor = self.factors.get(arm)?;
-        let score = *self.scores.get(factor.offset + index)?;
+        let score = *self.scores.as_slice().get(factor.offset + index)?;
         (score != DROPPED).then_some((score, factor.best))
     }
 
@@ -567,6 +567,7 @@ impl<const E: usize> Exact<E> {
         self.factors.iter().all(|factor| {
             let index = (rank / factor.weight.max(1)) % factor.size.max(1) as u64;
             self.scores
+                .as_slice()
                 .get(factor.offset + index as usize)
                 .is_some_and(|&s| s == factor.best)
         })
@@ -1137,6 +1138,7 @@ impl<const E: usize> Exact<E> {
             while next < factor.size && !chunk.is_full() {
                 let live = self
                     .scores
+                    .as_slice()
                     .get(factor.offset + next)
                     .is_some_and(|&s| s != DROPPED);
                 // `chunk` is not full and `slices` is as long: never refused.
@@ -1168,7 +1170,7 @@ impl<const E: usize> Exact<E> {
                     Verdict::Free => collided,
                     Verdict::Uncertain => false,
                 };
-                if let Some(score) = self.scores.get_mut(factor.offset + index)
+                if let Some(score) = self.scores.as_mut_slice().get_mut(factor.offset + index)
                     && wrong
                 {
                     *score = score.saturating_add(1).min(DROPPED - 1);
@@ -1193,6 +1195,7 @@ impl<const E: usize> Exact<E> {
         };
         let Some(scores) = self
             .scores
+            .as_mut_slice()
             .get_mut(factor.offset..factor.offset + factor.size)
         else {
             return;

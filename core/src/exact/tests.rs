@@ -35,7 +35,7 @@ fn params(strategy: Strategy) -> Params {
     }
 }
 
-type Small<const E: usize> = Identifier<OrderSpace, 12, 512, E>;
+type Small<const E: usize> = Identifier<OrderSpace, 12, 512, InlineScores<E>>;
 
 /// Runs arm4 with `truth` to the end; the outcome.
 fn run_arm4(truth: Model, seed: u64) -> crate::identify::Outcome {
@@ -143,16 +143,16 @@ fn arm_factors_of_two_arm_spaces() {
             }
         }
     }
-    let exact = Exact::<12>::new(&order, &robot, ExactParams::DEFAULT).unwrap();
+    let exact = Exact::<InlineScores<12>>::new(&order, &robot, ExactParams::DEFAULT).unwrap();
     assert_eq!(exact.candidates(), 12);
-    assert!(Exact::<11>::new(&order, &robot, ExactParams::DEFAULT).is_none());
+    assert!(Exact::<InlineScores<11>>::new(&order, &robot, ExactParams::DEFAULT).is_none());
 }
 
 #[test]
 fn posterior_follows_the_mismatches_and_far_candidates_are_dropped() {
     let robot = testing::arm4();
     let space = OrderSpace::new(&robot).unwrap();
-    let mut exact = Exact::<24>::new(&space, &robot, ExactParams::DEFAULT).unwrap();
+    let mut exact = Exact::<InlineScores<24>>::new(&space, &robot, ExactParams::DEFAULT).unwrap();
     // ρ = 0.02/0.98: ρ^5 = 3.5e-9, ρ^6 = 7.2e-11 <= 1e-9.
     assert_eq!(exact.margin(), 6);
     assert!((exact.arm_posterior(0) - 1.0 / 24.0).abs() < 1e-6);
@@ -185,7 +185,7 @@ fn posterior_follows_the_mismatches_and_far_candidates_are_dropped() {
 fn the_models_tied_with_the_best_differ_from_it_in_one_arm() {
     let robot = testing::robot(2, 3);
     let space = OrderSpace::new(&robot).unwrap();
-    let mut exact = Exact::<12>::new(&space, &robot, ExactParams::DEFAULT).unwrap();
+    let mut exact = Exact::<InlineScores<12>>::new(&space, &robot, ExactParams::DEFAULT).unwrap();
     // Arm 0: candidates 1 and 4 without a mismatch; arm 1: candidate 2 alone.
     for (i, score) in exact.scores.iter_mut().enumerate() {
         *score = match i {
@@ -243,7 +243,7 @@ fn memory_at_baxter_scale() {
     // Baxter's order problem: 2 × 7! = 10,080 candidates, one byte each,
     // plus which still candidates the last test was judged against (an
     // index, an arm and a level each; posed again when it is observed).
-    let size = size_of::<Exact<10_080>>();
+    let size = size_of::<Exact<InlineScores<10_080>>>();
     std::println!(
         "size_of::<Exact<10080>>() = {size} bytes (still candidates drawn {}, posed {}, test {})",
         size_of::<StillDraw>(),

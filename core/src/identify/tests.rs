@@ -1,6 +1,6 @@
 use super::*;
 use crate::evolve::EvolutionParams;
-use crate::exact::ExactParams;
+use crate::exact::{ExactParams, InlineScores};
 use crate::kinematics::Axis;
 use crate::plant::{Plant, draw_truth};
 use crate::select::SelectParams;
@@ -9,7 +9,7 @@ use crate::space::OrderSpace;
 use crate::testing::{self, q};
 use std::vec::Vec;
 
-type Small = Identifier<OrderSpace, 12, 256, 64>;
+type Small = Identifier<OrderSpace, 12, 256, InlineScores<64>>;
 
 fn params() -> Params {
     Params {
@@ -375,9 +375,10 @@ fn new_refuses_a_population_larger_than_the_space() {
     let mut params = params();
     params.population = 30;
     params.selection.judges = 30;
-    let err =
-        Identifier::<OrderSpace, 48, 4096, 0>::new(robot, world, space, params, start, 1, None)
-            .err();
+    let err = Identifier::<OrderSpace, 48, 4096, InlineScores<0>>::new(
+        robot, world, space, params, start, 1, None,
+    )
+    .err();
     assert_eq!(
         err,
         Some(Error::PopulationExceedsSpace {
@@ -419,9 +420,10 @@ fn the_whole_space_fits_in_the_first_population() {
     params.selection.judges = 24;
     params.max_iterations = 2;
     params.stop_rule = StopRule::Confident;
-    let identifier =
-        Identifier::<OrderSpace, 24, 256, 0>::new(robot, world, space, params, start, 1, None)
-            .unwrap();
+    let identifier = Identifier::<OrderSpace, 24, 256, InlineScores<0>>::new(
+        robot, world, space, params, start, 1, None,
+    )
+    .unwrap();
     let mut ranks = identifier.population().ranks().to_vec();
     ranks.sort_unstable();
     assert_eq!(ranks, (0..24).collect::<Vec<u64>>());
@@ -528,9 +530,9 @@ fn observe_refuses_without_a_move_and_bad_readings() {
 
 #[test]
 fn identifier_size_for_baxter_order_fits_budget() {
-    let size = size_of::<Identifier<OrderSpace, 90, 4096, 0>>();
+    let size = size_of::<Identifier<OrderSpace, 90, 4096, InlineScores<0>>>();
     std::println!(
-        "size_of::<Identifier<OrderSpace, 90, 4096, 0>>() = {size} bytes \
+        "size_of::<Identifier<OrderSpace, 90, 4096, InlineScores<0>>>() = {size} bytes \
          (bank {}, population {}, robot {}, world {}, scratch {}, state {})",
         size_of::<ModelBank<4096>>(),
         size_of::<Population<90>>(),
