@@ -1,9 +1,9 @@
 //! Seeded statistical tests of the whole method, in process: the identifier
 //! against the simulated robot, as `bodyschema simulate` runs it.
 
-use bodyschema_core::identify::{StopReason, StopRule, Strategy};
-use bodyschema_host::config::StrategyName;
-use bodyschema_host::simulate::{Summary, run_trials};
+use bodyschema_core::identify::{Action, StopReason, StopRule, Strategy};
+use bodyschema_host::config::{Problem, StrategyName};
+use bodyschema_host::simulate::{Summary, Trial, run_trials};
 use bodyschema_tests::problem;
 
 #[test]
@@ -110,4 +110,51 @@ fn every_test_of_the_exact_strategy_is_one_counted_plant_move() {
     }
     let summary = Summary::new(&problem, &params, 1, &results, 0.0);
     assert_eq!(summary.sensor_error_rate, 1.0);
+}
+
+/// Where the default strategy hands over to the paper's: one arm of 9
+/// modules (9! = 362,880 orders) is scored exactly, every candidate; the
+/// same arm with a tenth module (10! orders) runs the paper's strategy.
+#[test]
+fn one_arm_of_9_modules_is_scored_exactly_and_one_of_10_by_the_paper() {
+    let dir = std::env::temp_dir().join(format!("bodyschema-arm10-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let configs = format!("{}/../configs", env!("CARGO_MANIFEST_DIR"));
+    let robot = std::fs::read_to_string(format!("{configs}/snake9.toml")).unwrap();
+    let zeros = |n: usize| vec!["0.0"; n].join(", ");
+    // A tenth module, a pitch: TOML appends it to the arm's modules.
+    let ten = robot.replace(
+        &format!("start = [{}]", zeros(9)),
+        &format!("start = [{}]", zeros(10)),
+    ) + "\n[[arm.module]]\nname = \"tool_pitch\"\n\
+           joint = { kind = \"revolute\", axis = \"y\", lower = -1.9, upper = 1.9, velocity = 2.0 }\n\
+           next = { xyz = [0.0, 0.0, 0.10], rpy = [0.0, 0.0, 0.0] }\n\
+           capsules = [{ a = [0.0, 0.0, 0.0], b = [0.0, 0.0, 0.10], radius = 0.025 }]\n";
+    assert_ne!(ten, robot);
+    std::fs::write(dir.join("snake10.toml"), ten).unwrap();
+    let order = std::fs::read_to_string(format!("{configs}/snake9-order.toml")).unwrap();
+    std::fs::write(
+        dir.join("snake10-order.toml"),
+        order.replace("robot = \"snake9.toml\"", "robot = \"snake10.toml\""),
+    )
+    .unwrap();
+    let ten = Problem::load(&dir.join("snake10-order.toml").to_string_lossy());
+    std::fs::remove_dir_all(&dir).unwrap();
+    let cases = [
+        (problem("snake9-order.toml"), Strategy::Exact),
+        (ten.unwrap_or_else(|e| panic!("{e}")), Strategy::Paper),
+    ];
+    for (problem, strategy) in cases {
+        assert_eq!(problem.algorithm.strategy, StrategyName::Exact);
+        let params = problem
+            .params(StopRule::Confident)
+            .unwrap_or_else(|(k, m)| panic!("{k}: {m}"));
+        let mut trial = Trial::new(&problem, &params, 1, 0).unwrap_or_else(|e| panic!("{e}"));
+        assert!(matches!(trial.identifier.next_action(), Action::MoveTo(_)));
+        let outcome = trial.identifier.outcome();
+        assert_eq!(outcome.strategy, strategy);
+        if strategy == Strategy::Exact {
+            assert_eq!(outcome.models_examined, 362_880);
+        }
+    }
 }
