@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # The test command of README.md: installs what the tests need, then runs
 #   1. the workspace tests (unit, integration, loopback host <-> simulator),
-#   2. the identifier on an emulated Cortex-M4F: tests/mcu.sh (builds the
-#      firmware, and so the no_std core, for thumbv7em-none-eabihf, and
-#      checks the Baxter runs under qemu-system-arm against the RAM, flash
-#      and selection-time budgets),
+#   2. beside them, the identifier on an emulated Cortex-M4F: tests/mcu.sh
+#      (builds the firmware, and so the no_std core, for
+#      thumbv7em-none-eabihf, and checks the Baxter runs under
+#      qemu-system-arm against the RAM, flash and selection-time budgets),
 #   3. identification over a real SocketCAN vcan0 bus: in a qemu VM with
 #      Debian's kernel where this kernel has no vcan (tests/vm/), directly
 #      on the host where it has.
@@ -41,15 +41,26 @@ started=$EPOCHREALTIME
 step setup
 rustup target list --installed | grep -qx thumbv7em-none-eabihf || rustup target add thumbv7em-none-eabihf
 
-step test "cargo test --workspace"
+# The firmware's build and its single-threaded qemu runs leave a core idle
+# most of the time: they run beside the workspace tests, their output held
+# back and printed when the tests are done.
+step test+mcu "cargo test --workspace, and beside it the identifier on an emulated Cortex-M4F"
+mcu_log=$(mktemp)
+# In a process group of its own, so that a failure or Ctrl-C here also
+# stops its qemu runs (set -e: a failed workspace test ends the script).
+setsid bash tests/mcu.sh >"$mcu_log" 2>&1 &
+mcu_pid=$!
+trap 'kill -- "-$mcu_pid" 2>/dev/null || true; rm -f "$mcu_log"' EXIT
 cargo test --workspace
+mcu_status=0
+wait "$mcu_pid" || mcu_status=$?
+echo "== the identifier on an emulated Cortex-M4F (tests/mcu.sh)"
+cat "$mcu_log"
+[ "$mcu_status" -eq 0 ] || { echo "run.sh: tests/mcu.sh failed" >&2; exit "$mcu_status"; }
 if ip link show vcan0 >/dev/null 2>&1; then
     step vcan0-test "the in-process vcan0 test (vcan0 exists here)"
     cargo test -p bodyschema-tests --test integration -- --ignored vcan::
 fi
-
-step mcu "the identifier on an emulated Cortex-M4F"
-bash tests/mcu.sh
 
 step vcan "identify over vcan0"
 tests/vcan-identify.sh --host-if-possible
