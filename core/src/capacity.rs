@@ -1,9 +1,10 @@
 //! The fixed capacities of the robot description and the world.
 //!
 //! The population and the model bank are const generics of the
-//! identifier, the exact strategy's store of scores a type parameter. The bounds of a test's work sit with
-//! the code they size: Algorithm 1's samples, path checks and pose pool in
-//! [`crate::select`] ([`MAX_SAMPLES`](crate::select::MAX_SAMPLES),
+//! identifier, the exact strategy's store of scores a type parameter. The
+//! bounds of a test's work sit with the code they size: Algorithm 1's
+//! samples, path checks and pose pool in [`crate::select`]
+//! ([`MAX_SAMPLES`](crate::select::MAX_SAMPLES),
 //! [`MAX_PATH_CHECKS`](crate::select::MAX_PATH_CHECKS),
 //! [`POOL_CAPSULES`](crate::select::POOL_CAPSULES)), the exact strategy's in
 //! [`crate::exact`] ([`MAX_SAMPLE`](crate::exact::MAX_SAMPLE),

@@ -422,6 +422,7 @@ impl<T: Scores> Exact<T> {
             }
             offset += size as usize;
         }
+        // `offset` wraps where `usize` cannot count the candidates.
         if usize::try_from(total) != Ok(offset) || !self.scores.reset(offset, 0) {
             return false;
         }

@@ -9,7 +9,9 @@ pub trait Scores: Default {
     /// Holds `len` bytes, each `value`, from now on; `false`, and holds
     /// nothing, when it cannot hold that many.
     fn reset(&mut self, len: usize, value: u8) -> bool;
+    /// The bytes held, one per candidate.
     fn as_slice(&self) -> &[u8];
+    /// The bytes held, to score.
     fn as_mut_slice(&mut self) -> &mut [u8];
 }
 

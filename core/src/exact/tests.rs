@@ -245,7 +245,7 @@ fn memory_at_baxter_scale() {
     // index, an arm and a level each; posed again when it is observed).
     let size = size_of::<Exact<InlineScores<10_080>>>();
     std::println!(
-        "size_of::<Exact<10080>>() = {size} bytes (still candidates drawn {}, posed {}, test {})",
+        "size_of::<Exact<InlineScores<10080>>>() = {size} bytes (still candidates drawn {}, posed {}, test {})",
         size_of::<StillDraw>(),
         size_of::<Option<Still>>(),
         size_of::<ExactTest>()
