@@ -8,7 +8,8 @@
 //! samples motions, so "never told apart" means "by none of the motions
 //! tried". It moves no robot and runs no identifier.
 
-use crate::config::{Problem, RobotSetup, SpaceName};
+use crate::config::{Problem, RobotSetup, SpaceName, StrategyName};
+use crate::identifier::EXACT_CAPACITY;
 use bodyschema_core::collision::{Contact, first_contact};
 use bodyschema_core::kinematics::{
     Axis, JointMotions, JointVector, Model, PosedRobot, Robot, pose_robot,
@@ -65,13 +66,21 @@ pub fn contact_at(setup: &RobotSetup, model: &Model, q: &JointVector) -> Option<
 
 /// What the robot's description alone shows some candidates can never be
 /// told apart by: modules without collision capsules, axes that move
-/// nothing with capsules (axes), identical modules of one arm (order).
-/// One sentence per finding; empty when there is none.
+/// nothing with capsules (axes), identical modules of one arm (order);
+/// and a space too large for the exact strategy, which then hands over to
+/// the paper's. One sentence per finding; empty when there is none.
 pub fn structural_warnings(problem: &Problem) -> Vec<String> {
     let setup = &problem.setup;
     let robot = &setup.robot;
     let name = |m: usize| setup.module_names.get(m).map_or("?", String::as_str);
     let mut out = Vec::new();
+    let candidates: u64 = problem.space.arm_sizes().iter().sum();
+    if problem.algorithm.strategy == StrategyName::Exact && candidates > EXACT_CAPACITY as u64 {
+        out.push(format!(
+            "the exact strategy scores at most {EXACT_CAPACITY} candidates over all arms and \
+             this space has {candidates}: the paper's strategy runs instead"
+        ));
+    }
     for (m, module) in robot.modules().iter().enumerate() {
         if module.link.capsules.is_empty() {
             out.push(format!(

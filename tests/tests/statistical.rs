@@ -2,6 +2,7 @@
 //! against the simulated robot, as `bodyschema simulate` runs it.
 
 use bodyschema_core::identify::{Action, StopReason, StopRule, Strategy};
+use bodyschema_host::check::structural_warnings;
 use bodyschema_host::config::{Problem, StrategyName};
 use bodyschema_host::simulate::{Summary, Trial, run_trials};
 use bodyschema_tests::problem;
@@ -146,6 +147,11 @@ fn one_arm_of_9_modules_is_scored_exactly_and_one_of_10_by_the_paper() {
     ];
     for (problem, strategy) in cases {
         assert_eq!(problem.algorithm.strategy, StrategyName::Exact);
+        // `simulate`, `identify` and `check` print these before they start.
+        let warned = structural_warnings(&problem)
+            .iter()
+            .any(|w| w.contains("the paper's strategy runs instead"));
+        assert_eq!(warned, strategy == Strategy::Paper);
         let params = problem
             .params(StopRule::Confident)
             .unwrap_or_else(|(k, m)| panic!("{k}: {m}"));
