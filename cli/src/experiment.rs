@@ -1,4 +1,4 @@
-use super::{CliError, NoiseArgs, progress_bar, thread_pool};
+use super::{CliError, NoiseArgs, Total, progress_bar, thread_pool};
 use bodyschema_host::config::{SpaceName, StrategyName, check_trials};
 use bodyschema_host::experiment::{Machine, Report, RowSpec, Spec, report, run_row};
 use bodyschema_host::output::check_dir;
@@ -131,7 +131,7 @@ fn run_one(
     trials: usize,
     seed: u64,
 ) -> Result<bodyschema_host::experiment::RowResult, CliError> {
-    let bar = progress_bar(trials as u64, &row.label(), "trials");
+    let bar = progress_bar(trials as u64, &row.label(), "trials", Total::Known);
     let result = pool.install(|| run_row(spec, row, trials, seed, &|_| bar.inc(1)))?;
     let s = &result.summary;
     bar.finish();

@@ -3,7 +3,7 @@
 //! simulator of `bodyschema-sim` on the in-process loopback bus, driven by
 //! the same driver, with the same frames and log, as a real robot).
 
-use super::{CliError, progress_bar};
+use super::{CliError, Total, progress_bar};
 use crate::modules;
 use bodyschema_core::identify::StopReason;
 use bodyschema_core::kinematics::Model;
@@ -219,7 +219,7 @@ fn drive(problem: &Problem, args: &Args, bus: Box<dyn Bus>) -> Result<IdentifyRe
     };
     let max_tests = u64::from(problem.algorithm.max_iterations)
         * u64::from(problem.algorithm.tests_per_iteration);
-    let bar = progress_bar(max_tests, &problem.name(), "tests (at most)");
+    let bar = progress_bar(max_tests, &problem.name(), "tests", Total::AtMost);
     let progress_bar = bar.clone();
     let options = IdentifyOptions {
         speed: args.speed,

@@ -54,20 +54,38 @@ impl Cli {
     }
 }
 
+/// What the length of a progress bar is: the count the run will reach
+/// (trials), or the most it may reach (tests until an iteration limit,
+/// where a stop rule usually ends the run long before).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Total {
+    Known,
+    AtMost,
+}
+
 /// Progress on stderr: a bar on a terminal; otherwise (a log file, CI) a
 /// line every [`PLAIN_INTERVAL`] with the count done, the time elapsed and
 /// an estimate of the time left, so that a long run shows it is alive.
-pub(crate) fn progress_bar(len: u64, label: &str, unit: &'static str) -> indicatif::ProgressBar {
+pub(crate) fn progress_bar(
+    len: u64,
+    label: &str,
+    unit: &'static str,
+    total: Total,
+) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(len);
-    let style = indicatif::ProgressStyle::with_template(
-        "{prefix:>16} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}",
-    )
-    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-    .progress_chars("=> ");
+    let template = match total {
+        Total::Known => "{prefix:>16} [{bar:40}] {pos}/{len} {elapsed_precise} eta {eta}",
+        Total::AtMost => {
+            "{prefix:>16} [{bar:40}] {pos}/{len} (at most) {elapsed_precise} eta at most {eta}"
+        }
+    };
+    let style = indicatif::ProgressStyle::with_template(template)
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+        .progress_chars("=> ");
     bar.set_style(style);
     bar.set_prefix(label.to_string());
     if !std::io::stderr().is_terminal() {
-        plain_progress(&bar, label.to_string(), unit);
+        plain_progress(&bar, label.to_string(), unit, total);
     }
     bar
 }
@@ -76,7 +94,7 @@ pub(crate) fn progress_bar(len: u64, label: &str, unit: &'static str) -> indicat
 pub const PLAIN_INTERVAL: Duration = Duration::from_secs(5);
 
 /// Prints [`plain_line`]s for `bar` until it is finished or dropped.
-fn plain_progress(bar: &indicatif::ProgressBar, label: String, unit: &'static str) {
+fn plain_progress(bar: &indicatif::ProgressBar, label: String, unit: &'static str, kind: Total) {
     let weak = bar.downgrade();
     let started = Instant::now();
     std::thread::spawn(move || {
@@ -97,7 +115,7 @@ fn plain_progress(bar: &indicatif::ProgressBar, label: String, unit: &'static st
             let total = bar.length().unwrap_or(0);
             eprintln!(
                 "{}",
-                plain_line(&label, unit, bar.position(), total, now - started)
+                plain_line(&label, unit, bar.position(), total, kind, now - started)
             );
         }
     });
@@ -105,15 +123,26 @@ fn plain_progress(bar: &indicatif::ProgressBar, label: String, unit: &'static st
 
 /// One progress line: `baxter-order: 37/100 trials, 1m 12s elapsed, about
 /// 2m 03s left`. The estimate assumes the rest goes at the pace so far.
-pub fn plain_line(label: &str, unit: &str, done: u64, total: u64, elapsed: Duration) -> String {
+pub fn plain_line(
+    label: &str,
+    unit: &str,
+    done: u64,
+    total: u64,
+    kind: Total,
+    elapsed: Duration,
+) -> String {
+    let (unit_bound, left_bound) = match kind {
+        Total::Known => ("", "about"),
+        Total::AtMost => (" (at most)", "at most"),
+    };
     let left = if done == 0 {
         "no estimate yet".to_string()
     } else {
         let rest = elapsed.as_secs_f64() * total.saturating_sub(done) as f64 / done as f64;
-        format!("about {} left", minutes(rest))
+        format!("{left_bound} {} left", minutes(rest))
     };
     format!(
-        "{label}: {done}/{total} {unit}, {} elapsed, {left}",
+        "{label}: {done}/{total} {unit}{unit_bound}, {} elapsed, {left}",
         minutes(elapsed.as_secs_f64())
     )
 }
@@ -167,14 +196,51 @@ mod tests {
 
     #[test]
     fn plain_progress_lines_say_done_elapsed_and_left() {
-        let line = plain_line("baxter-order", "trials", 25, 100, Duration::from_secs(72));
+        let line = plain_line(
+            "baxter-order",
+            "trials",
+            25,
+            100,
+            Total::Known,
+            Duration::from_secs(72),
+        );
         assert_eq!(
             line,
             "baxter-order: 25/100 trials, 1m 12s elapsed, about 3m 36s left"
         );
-        let line = plain_line("arm4", "tests", 0, 60, Duration::from_secs(5));
-        assert_eq!(line, "arm4: 0/60 tests, 5s elapsed, no estimate yet");
-        let line = plain_line("x", "trials", 1, 100, Duration::from_secs(3600));
+        let line = plain_line(
+            "arm4",
+            "tests",
+            0,
+            60,
+            Total::AtMost,
+            Duration::from_secs(5),
+        );
+        assert_eq!(
+            line,
+            "arm4: 0/60 tests (at most), 5s elapsed, no estimate yet"
+        );
+        let line = plain_line(
+            "x",
+            "trials",
+            1,
+            100,
+            Total::Known,
+            Duration::from_secs(3600),
+        );
         assert_eq!(line, "x: 1/100 trials, 1h 00m elapsed, about 99h 00m left");
+        // Up to an iteration limit the estimate is a bound, and says so.
+        let line = plain_line(
+            "snake9",
+            "tests",
+            15,
+            1500,
+            Total::AtMost,
+            Duration::from_secs(180),
+        );
+        assert_eq!(
+            line,
+            "snake9: 15/1500 tests (at most), 3m 00s elapsed, at most 4h 57m left"
+        );
     }
 }

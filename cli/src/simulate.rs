@@ -1,4 +1,4 @@
-use super::{CliError, NoiseArgs, progress_bar, thread_pool};
+use super::{CliError, NoiseArgs, Total, progress_bar, thread_pool};
 use bodyschema_core::identify::StopRule;
 use bodyschema_host::check::structural_warnings;
 use bodyschema_host::config::{Problem, StrategyName, check_trials};
@@ -90,7 +90,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
         eprintln!("warning: {warning}");
     }
 
-    let bar = progress_bar(trials as u64, &problem.name(), "trials");
+    let bar = progress_bar(trials as u64, &problem.name(), "trials", Total::Known);
     let started = Instant::now();
     let results = thread_pool(args.threads)?
         .install(|| run_trials(&problem, &params, seed, trials, &|_| bar.inc(1)))?;
