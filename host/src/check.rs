@@ -12,10 +12,11 @@ use crate::config::{Problem, RobotSetup, SpaceName, StrategyName};
 use crate::identifier::EXACT_CAPACITY;
 use bodyschema_core::collision::{Contact, first_contact};
 use bodyschema_core::kinematics::{
-    Axis, JointMotions, JointVector, Model, PosedRobot, Robot, pose_robot,
+    Axis, JointMotions, JointVector, Model, Module, PosedRobot, Robot, pose_robot,
 };
 use bodyschema_core::random::uniform;
 use bodyschema_core::space::ModelSpace;
+use nalgebra::Vector3;
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
@@ -66,8 +67,8 @@ pub fn contact_at(setup: &RobotSetup, model: &Model, q: &JointVector) -> Option<
 
 /// What the robot's description alone shows some candidates can never be
 /// told apart by: modules without collision capsules, axes that move
-/// nothing with capsules (axes), identical modules of one arm (order);
-/// and a space too large for the exact strategy, which then hands over to
+/// nothing with capsules (axes), identical modules of one arm, modules
+/// that commute when next to each other (order); and a space too large for the exact strategy, which then hands over to
 /// the paper's. One sentence per finding; empty when there is none.
 pub fn structural_warnings(problem: &Problem) -> Vec<String> {
     let setup = &problem.setup;
@@ -123,10 +124,38 @@ pub fn structural_warnings(problem: &Problem) -> Vec<String> {
                         }
                     }
                 }
+                let axial: Vec<&str> = positions
+                    .clone()
+                    .filter(|&m| robot.module(m).is_some_and(is_axial))
+                    .map(name)
+                    .collect();
+                if axial.len() >= 2 {
+                    out.push(format!(
+                        "modules `{}` each turn or slide about their own link axis and pass it on: \
+                         orders that put two of them next to each other move the rest of the arm \
+                         alike and differ only in where those two links sit, which few motions \
+                         can tell apart",
+                        axial.join("`, `")
+                    ));
+                }
             }
         }
     }
     out
+}
+
+/// Whether `module` moves about or along its link's own z axis and hands
+/// that axis on to the next module unturned and unshifted: two such modules
+/// next to each other commute, whatever their joint values.
+fn is_axial(module: &Module) -> bool {
+    const TOLERANCE: f32 = 1e-5;
+    let to_next = &module.link.to_next;
+    let shift = to_next.translation.vector;
+    let z = to_next.rotation * Vector3::z();
+    module.joint.axis == Axis::Z
+        && shift.x.abs() < TOLERANCE
+        && shift.y.abs() < TOLERANCE
+        && (z - Vector3::z()).norm() < TOLERANCE
 }
 
 /// Whether the space has candidates with another axis at position `m`.
@@ -435,6 +464,38 @@ mod tests {
         let path = dir.join("problem.toml");
         std::fs::write(&path, problem).unwrap();
         Problem::load(path.to_str().unwrap()).unwrap()
+    }
+
+    #[test]
+    fn a_module_is_axial_when_it_moves_about_its_link_axis_and_passes_it_on() {
+        use bodyschema_core::kinematics::{Joint, JointKind, Link};
+        let module = |kind, axis, to_next| Module {
+            joint: Joint {
+                kind,
+                axis,
+                lower: -1.0,
+                upper: 1.0,
+                max_velocity: 1.0,
+                accuracy: 0.001,
+            },
+            link: Link {
+                to_next,
+                capsules: heapless::Vec::new(),
+            },
+        };
+        let along_z = bodyschema_core::geometry::Pose::translation(0.0, 0.0, 0.2);
+        let twisted =
+            nalgebra::Isometry3::new(Vector3::new(0.0, 0.0, 0.2), Vector3::new(0.0, 0.0, 1.5));
+        assert!(is_axial(&module(JointKind::Revolute, Axis::Z, along_z)));
+        assert!(is_axial(&module(JointKind::Prismatic, Axis::Z, along_z)));
+        // A twist about the link axis keeps it.
+        assert!(is_axial(&module(JointKind::Revolute, Axis::Z, twisted)));
+        assert!(!is_axial(&module(JointKind::Revolute, Axis::Y, along_z)));
+        let offset = bodyschema_core::geometry::Pose::translation(0.03, 0.0, 0.2);
+        assert!(!is_axial(&module(JointKind::Revolute, Axis::Z, offset)));
+        let pitched =
+            nalgebra::Isometry3::new(Vector3::new(0.0, 0.0, 0.2), Vector3::new(0.3, 0.0, 0.0));
+        assert!(!is_axial(&module(JointKind::Revolute, Axis::Z, pitched)));
     }
 
     #[test]
