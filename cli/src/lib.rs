@@ -196,50 +196,25 @@ mod tests {
 
     #[test]
     fn plain_progress_lines_say_done_elapsed_and_left() {
-        let line = plain_line(
-            "baxter-order",
-            "trials",
-            25,
-            100,
-            Total::Known,
-            Duration::from_secs(72),
-        );
+        use Total::{AtMost, Known};
+        let line = |label, unit, done, total, kind, seconds| {
+            plain_line(label, unit, done, total, kind, Duration::from_secs(seconds))
+        };
         assert_eq!(
-            line,
+            line("baxter-order", "trials", 25, 100, Known, 72),
             "baxter-order: 25/100 trials, 1m 12s elapsed, about 3m 36s left"
         );
-        let line = plain_line(
-            "arm4",
-            "tests",
-            0,
-            60,
-            Total::AtMost,
-            Duration::from_secs(5),
-        );
         assert_eq!(
-            line,
+            line("arm4", "tests", 0, 60, AtMost, 5),
             "arm4: 0/60 tests (at most), 5s elapsed, no estimate yet"
         );
-        let line = plain_line(
-            "x",
-            "trials",
-            1,
-            100,
-            Total::Known,
-            Duration::from_secs(3600),
-        );
-        assert_eq!(line, "x: 1/100 trials, 1h 00m elapsed, about 99h 00m left");
-        // Up to an iteration limit the estimate is a bound, and says so.
-        let line = plain_line(
-            "snake9",
-            "tests",
-            15,
-            1500,
-            Total::AtMost,
-            Duration::from_secs(180),
-        );
         assert_eq!(
-            line,
+            line("x", "trials", 1, 100, Known, 3600),
+            "x: 1/100 trials, 1h 00m elapsed, about 99h 00m left"
+        );
+        // Up to an iteration limit the estimate is a bound, and says so.
+        assert_eq!(
+            line("snake9", "tests", 15, 1500, AtMost, 180),
             "snake9: 15/1500 tests (at most), 3m 00s elapsed, at most 4h 57m left"
         );
     }
