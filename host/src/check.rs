@@ -68,8 +68,9 @@ pub fn contact_at(setup: &RobotSetup, model: &Model, q: &JointVector) -> Option<
 /// What the robot's description alone shows some candidates can never be
 /// told apart by: modules without collision capsules, axes that move
 /// nothing with capsules (axes), identical modules of one arm, modules
-/// that commute when next to each other (order); and a space too large for the exact strategy, which then hands over to
-/// the paper's. One sentence per finding; empty when there is none.
+/// that commute when next to each other (order); and a space too large
+/// for the exact strategy, which then hands over to the paper's. One
+/// sentence per finding; empty when there is none.
 pub fn structural_warnings(problem: &Problem) -> Vec<String> {
     let setup = &problem.setup;
     let robot = &setup.robot;
@@ -468,6 +469,7 @@ mod tests {
 
     #[test]
     fn a_module_is_axial_when_it_moves_about_its_link_axis_and_passes_it_on() {
+        use bodyschema_core::geometry::Pose;
         use bodyschema_core::kinematics::{Joint, JointKind, Link};
         let module = |kind, axis, to_next| Module {
             joint: Joint {
@@ -483,18 +485,18 @@ mod tests {
                 capsules: heapless::Vec::new(),
             },
         };
-        let along_z = bodyschema_core::geometry::Pose::translation(0.0, 0.0, 0.2);
-        let twisted =
-            nalgebra::Isometry3::new(Vector3::new(0.0, 0.0, 0.2), Vector3::new(0.0, 0.0, 1.5));
+        // A link 0.2 m long, then turned by `rotation` (axis times angle).
+        let next = |x, rotation| Pose::new(Vector3::new(x, 0.0, 0.2), rotation);
+        let along_z = next(0.0, Vector3::zeros());
+        let twisted = next(0.0, Vector3::new(0.0, 0.0, 1.5));
         assert!(is_axial(&module(JointKind::Revolute, Axis::Z, along_z)));
         assert!(is_axial(&module(JointKind::Prismatic, Axis::Z, along_z)));
         // A twist about the link axis keeps it.
         assert!(is_axial(&module(JointKind::Revolute, Axis::Z, twisted)));
         assert!(!is_axial(&module(JointKind::Revolute, Axis::Y, along_z)));
-        let offset = bodyschema_core::geometry::Pose::translation(0.03, 0.0, 0.2);
+        let offset = next(0.03, Vector3::zeros());
         assert!(!is_axial(&module(JointKind::Revolute, Axis::Z, offset)));
-        let pitched =
-            nalgebra::Isometry3::new(Vector3::new(0.0, 0.0, 0.2), Vector3::new(0.3, 0.0, 0.0));
+        let pitched = next(0.0, Vector3::new(0.3, 0.0, 0.0));
         assert!(!is_axial(&module(JointKind::Revolute, Axis::Z, pitched)));
     }
 
