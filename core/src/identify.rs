@@ -415,6 +415,7 @@ impl<S: ModelSpace, const P: usize, const B: usize, T: Scores, K: BankKey>
                 &self.q0,
                 test,
                 collided,
+                &mut self.rng,
             ),
             (Pending::Exact(_), Search::Paper(_) | Search::Unseeded) => {}
         }

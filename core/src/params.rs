@@ -82,6 +82,8 @@ pub enum Parameter {
     ExactConfidence,
     ExactCheckSpacing,
     ExactPatience,
+    ExactSampledAbove,
+    ExactSampleStart,
 }
 
 impl Parameter {
@@ -107,6 +109,8 @@ impl Parameter {
             Parameter::ExactConfidence => "exact.confidence",
             Parameter::ExactCheckSpacing => "exact.check_spacing",
             Parameter::ExactPatience => "exact.patience",
+            Parameter::ExactSampledAbove => "exact.sampled_above",
+            Parameter::ExactSampleStart => "exact.sample_start",
         }
     }
 }
@@ -119,7 +123,9 @@ impl core::fmt::Display for Parameter {
             Parameter::Population
             | Parameter::ChildrenPerParent
             | Parameter::Tournament
-            | Parameter::ExactPatience => write!(f, "{name} must be at least 1"),
+            | Parameter::ExactPatience
+            | Parameter::ExactSampledAbove
+            | Parameter::ExactSampleStart => write!(f, "{name} must be at least 1"),
             Parameter::SeedProbability => write!(f, "{name} must be in [0, 1]"),
             Parameter::MaxRedraws => write!(f, "{name} must be between 1 and {MAX_REDRAWS}"),
             Parameter::Alpha => write!(f, "{name} must be between 1 and {MAX_ALPHA}"),
@@ -275,7 +281,7 @@ impl Params {
 impl ExactParams {
     /// The first parameter out of range.
     pub fn check(&self) -> Result<(), Parameter> {
-        let checks: [(bool, Parameter); 6] = [
+        let checks: [(bool, Parameter); 8] = [
             (
                 (1..=MAX_PROPOSALS).contains(&self.proposals),
                 Parameter::ExactProposals,
@@ -297,6 +303,8 @@ impl ExactParams {
                 Parameter::ExactCheckSpacing,
             ),
             (self.patience >= 1, Parameter::ExactPatience),
+            (self.sampled_above >= 1, Parameter::ExactSampledAbove),
+            (self.sample_start >= 1, Parameter::ExactSampleStart),
         ];
         match checks.iter().find(|(ok, _)| !ok) {
             Some((_, parameter)) => Err(*parameter),

@@ -68,8 +68,9 @@ pub fn contact_at(setup: &RobotSetup, model: &Model, q: &JointVector) -> Option<
 /// What the robot's description alone shows some candidates can never be
 /// told apart by: modules without collision capsules, axes that move
 /// nothing with capsules (axes), identical modules of one arm, modules
-/// that commute when next to each other (order); and a space too large
-/// for the exact strategy, which then hands over to the paper's. One
+/// that commute when next to each other (order); a space too large for
+/// the exact strategy, which then hands over to the paper's, and an arm it
+/// samples. One
 /// sentence per finding; empty when there is none.
 pub fn structural_warnings(problem: &Problem) -> Vec<String> {
     let setup = &problem.setup;
@@ -77,11 +78,25 @@ pub fn structural_warnings(problem: &Problem) -> Vec<String> {
     let name = |m: usize| setup.module_names.get(m).map_or("?", String::as_str);
     let mut out = Vec::new();
     let candidates: u64 = problem.space.arm_sizes().iter().sum();
-    if problem.algorithm.strategy == StrategyName::Exact && candidates > EXACT_CAPACITY as u64 {
+    let exact = problem.algorithm.strategy == StrategyName::Exact;
+    if exact && candidates > EXACT_CAPACITY as u64 {
         out.push(format!(
-            "the exact strategy scores at most {EXACT_CAPACITY} candidates over all arms and \
-             this space has {candidates}: the paper's strategy runs instead"
+            "the exact strategy keeps a score of at most {EXACT_CAPACITY} candidates over all \
+             arms and this space has {candidates}: the paper's strategy runs instead"
         ));
+    } else if exact {
+        let (above, start) = (problem.exact.sampled_above, problem.exact.sample_start);
+        for (a, &size) in problem.space.arm_sizes().iter().enumerate() {
+            if size > above as u64 {
+                out.push(format!(
+                    "arm `{}` has {size} candidates, more than exact.sampled_above = {above}: \
+                     the exact strategy samples it ({start} scored from the first test, then \
+                     the neighbours of the likely ones), and its confident rule holds among \
+                     those scored",
+                    setup.arm_names.get(a).map_or("?", String::as_str)
+                ));
+            }
+        }
     }
     for (m, module) in robot.modules().iter().enumerate() {
         if module.link.capsules.is_empty() {

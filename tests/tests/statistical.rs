@@ -113,45 +113,73 @@ fn every_test_of_the_exact_strategy_is_one_counted_plant_move() {
     assert_eq!(summary.sensor_error_rate, 1.0);
 }
 
-/// Where the default strategy hands over to the paper's: one arm of 9
-/// modules (9! = 362,880 orders) is scored exactly, every candidate; the
-/// same arm with a tenth module (10! orders) runs the paper's strategy.
+/// Where the default strategy samples, and where it hands over to the
+/// paper's: one arm of 9 modules (9! = 362,880 orders) is scored exactly,
+/// every candidate; with a tenth module (10! orders) the arm is sampled,
+/// every 111th of its orders (32,692) scored from the first test; with an
+/// eleventh (11! = 39.9 million, more than the host keeps a score of) the
+/// paper's strategy runs.
 #[test]
-fn one_arm_of_9_modules_is_scored_exactly_and_one_of_10_by_the_paper() {
+fn one_arm_of_9_modules_is_scored_exactly_of_10_sampled_and_of_11_by_the_paper() {
     let dir = std::env::temp_dir().join(format!("bodyschema-arm10-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let configs = format!("{}/../configs", env!("CARGO_MANIFEST_DIR"));
-    let robot = std::fs::read_to_string(format!("{configs}/snake9.toml")).unwrap();
-    let zeros = |n: usize| vec!["0.0"; n].join(", ");
-    // A tenth module, a pitch: TOML appends it to the arm's modules.
-    let ten = robot.replace(
-        &format!("start = [{}]", zeros(9)),
-        &format!("start = [{}]", zeros(10)),
-    ) + "\n[[arm.module]]\nname = \"tool_pitch\"\n\
-           joint = { kind = \"revolute\", axis = \"y\", lower = -1.9, upper = 1.9, velocity = 2.0 }\n\
-           next = { xyz = [0.0, 0.0, 0.10], rpy = [0.0, 0.0, 0.0] }\n\
-           capsules = [{ a = [0.0, 0.0, 0.0], b = [0.0, 0.0, 0.10], radius = 0.025 }]\n";
-    assert_ne!(ten, robot);
-    std::fs::write(dir.join("snake10.toml"), ten).unwrap();
+    let nine = std::fs::read_to_string(format!("{configs}/snake9.toml")).unwrap();
     let order = std::fs::read_to_string(format!("{configs}/snake9-order.toml")).unwrap();
-    std::fs::write(
-        dir.join("snake10-order.toml"),
-        order.replace("robot = \"snake9.toml\"", "robot = \"snake10.toml\""),
-    )
-    .unwrap();
-    let ten = Problem::load(&dir.join("snake10-order.toml").to_string_lossy());
-    std::fs::remove_dir_all(&dir).unwrap();
+    let zeros = |n: usize| vec!["0.0"; n].join(", ");
+    // More pitches at the tool end: TOML appends them to the arm's modules.
+    let longer = |extra: usize| {
+        let mut robot = nine.replace(
+            &format!("start = [{}]", zeros(9)),
+            &format!("start = [{}]", zeros(9 + extra)),
+        );
+        for k in 0..extra {
+            robot += &format!(
+                "\n[[arm.module]]\nname = \"tool_pitch_{k}\"\n\
+                 joint = {{ kind = \"revolute\", axis = \"y\", lower = -1.9, upper = 1.9, velocity = 2.0 }}\n\
+                 next = {{ xyz = [0.0, 0.0, 0.10], rpy = [0.0, 0.0, 1.570796] }}\n\
+                 capsules = [{{ a = [0.0, 0.0, 0.0], b = [0.0, 0.0, 0.10], radius = 0.025 }}]\n"
+            );
+        }
+        let name = format!("snake{}", 9 + extra);
+        std::fs::write(dir.join(format!("{name}.toml")), robot).unwrap();
+        std::fs::write(
+            dir.join(format!("{name}-order.toml")),
+            order.replace(
+                "robot = \"snake9.toml\"",
+                &format!("robot = \"{name}.toml\""),
+            ),
+        )
+        .unwrap();
+        Problem::load(&dir.join(format!("{name}-order.toml")).to_string_lossy())
+            .unwrap_or_else(|e| panic!("{e}"))
+    };
     let cases = [
-        (problem("snake9-order.toml"), Strategy::Exact),
-        (ten.unwrap_or_else(|e| panic!("{e}")), Strategy::Paper),
+        (
+            problem("snake9-order.toml"),
+            Strategy::Exact,
+            Some(362_880),
+            false,
+        ),
+        (
+            longer(1),
+            Strategy::Exact,
+            Some(3_628_800usize.div_ceil(111)),
+            true,
+        ),
+        (longer(2), Strategy::Paper, None, false),
     ];
-    for (problem, strategy) in cases {
+    std::fs::remove_dir_all(&dir).unwrap();
+    for (problem, strategy, scored, sampled) in cases {
         assert_eq!(problem.algorithm.strategy, StrategyName::Exact);
         // `simulate`, `identify` and `check` print these before they start.
-        let warned = structural_warnings(&problem)
-            .iter()
-            .any(|w| w.contains("the paper's strategy runs instead"));
-        assert_eq!(warned, strategy == Strategy::Paper);
+        let warnings = structural_warnings(&problem);
+        let warned = |text: &str| warnings.iter().any(|w| w.contains(text));
+        assert_eq!(
+            warned("the paper's strategy runs instead"),
+            strategy == Strategy::Paper
+        );
+        assert_eq!(warned("the exact strategy samples it"), sampled);
         let params = problem
             .params(StopRule::Confident)
             .unwrap_or_else(|(k, m)| panic!("{k}: {m}"));
@@ -159,8 +187,9 @@ fn one_arm_of_9_modules_is_scored_exactly_and_one_of_10_by_the_paper() {
         assert!(matches!(trial.identifier.next_action(), Action::MoveTo(_)));
         let outcome = trial.identifier.outcome();
         assert_eq!(outcome.strategy, strategy);
-        if strategy == Strategy::Exact {
-            assert_eq!(outcome.models_examined, 362_880);
+        if let Some(scored) = scored {
+            // Before the first test: every candidate, or every 111th.
+            assert_eq!(outcome.models_examined, scored);
         }
     }
 }

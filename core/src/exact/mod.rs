@@ -70,9 +70,10 @@ use crate::random::{below, uniform};
 use crate::space::ModelSpace;
 use crate::world::World;
 use rand_core::Rng;
-pub use scores::{InlineScores, Scores};
+pub use scores::{InlineScores, Recorded, Scores};
 use slices::ArmSlices;
 
+mod sampled;
 mod scores;
 mod slices;
 
@@ -119,6 +120,12 @@ pub struct ExactParams {
     /// Tests in a row without an informative motion after which the
     /// remaining candidates are reported indistinguishable.
     pub patience: u32,
+    /// An arm with more candidates than this is sampled (when the store
+    /// keeps the tests made: only some of its candidates are scored).
+    pub sampled_above: usize,
+    /// Candidates of a sampled arm scored from the first test, evenly
+    /// spaced in rank.
+    pub sample_start: usize,
 }
 
 impl ExactParams {
@@ -130,6 +137,8 @@ impl ExactParams {
         confidence: 0.999,
         check_spacing: 0.05,
         patience: 250,
+        sampled_above: 362_880,
+        sample_start: 32_768,
     };
 }
 
@@ -144,10 +153,25 @@ struct Factor {
     best: u8,
     best_index: usize,
     dropped: usize,
+    /// Sampled ([`ExactParams::sampled_above`]): candidates not scored yet.
+    unscored: usize,
+    sampled: bool,
+    /// Sampled: whether the last observation found every neighbour of the
+    /// candidates that matter scored, and none of those new among them.
+    closed: bool,
 }
 
 /// Marks a dropped candidate.
 const DROPPED: u8 = u8::MAX;
+/// Marks a candidate of a sampled arm not scored yet.
+const UNSCORED: u8 = u8::MAX - 1;
+/// The most mismatches a score counts.
+const MOST_MISMATCHES: u8 = UNSCORED - 1;
+
+/// Most unscored neighbours scored after a test of a sampled arm.
+pub const NEIGHBOURS_SCORED: usize = 1024;
+/// Uniform draws scored after a test of a sampled arm, when unscored.
+pub const DRAWS_SCORED: usize = 256;
 
 /// The chosen test: where to move, which arm moves, and the reach of the
 /// still arms' likely candidates.
@@ -416,6 +440,9 @@ impl<T: Scores> Exact<T> {
                 best: 0,
                 best_index: 0,
                 dropped: 0,
+                unscored: 0,
+                sampled: size > params.sampled_above as u64,
+                closed: false,
             };
             if self.factors.push(factor).is_err() {
                 return false;
@@ -425,6 +452,29 @@ impl<T: Scores> Exact<T> {
         // `offset` wraps where `usize` cannot count the candidates.
         if usize::try_from(total) != Ok(offset) || !self.scores.reset(offset, 0) {
             return false;
+        }
+        let history = T::KEEPS_HISTORY;
+        for factor in &mut self.factors {
+            if !factor.sampled {
+                continue;
+            }
+            let Some(scores) = self
+                .scores
+                .as_mut_slice()
+                .get_mut(factor.offset..factor.offset + factor.size)
+            else {
+                return false;
+            };
+            if !history {
+                return false;
+            }
+            let stride = factor.size.div_ceil(params.sample_start).max(1);
+            for (i, score) in scores.iter_mut().enumerate() {
+                if i % stride != 0 {
+                    *score = UNSCORED;
+                    factor.unscored += 1;
+                }
+            }
         }
         let rho = params.flip_probability / (1.0 - params.flip_probability);
         let mut margin = 0u8;
@@ -467,7 +517,7 @@ impl<T: Scores> Exact<T> {
 
     /// Candidates scored, over all arms.
     pub fn candidates(&self) -> usize {
-        self.scores.as_slice().len()
+        self.factors.iter().map(|f| f.size - f.unscored).sum()
     }
 
     /// Whether the last `patience` tests found no motion that tells the
@@ -479,7 +529,10 @@ impl<T: Scores> Exact<T> {
 
     /// Candidates still scored, over all arms.
     pub fn live(&self) -> usize {
-        self.factors.iter().map(|f| f.size - f.dropped).sum()
+        self.factors
+            .iter()
+            .map(|f| f.size - f.dropped - f.unscored)
+            .sum()
     }
 
     fn weight(&self, level: u8) -> f32 {
@@ -498,7 +551,7 @@ impl<T: Scores> Exact<T> {
         scores
             .iter()
             .enumerate()
-            .filter(|(_, s)| **s != DROPPED)
+            .filter(|(_, s)| **s < UNSCORED)
             .map(move |(i, &s)| (i, s.saturating_sub(best)))
     }
 
@@ -514,7 +567,11 @@ impl<T: Scores> Exact<T> {
 
     fn arm_identified(&self, arm: usize) -> bool {
         let arms = self.factors.len().max(1) as f32;
-        self.arm_posterior(arm) >= 1.0 - (1.0 - self.params.confidence) / arms
+        let closed = self
+            .factors
+            .get(arm)
+            .is_some_and(|f| !f.sampled || f.closed);
+        closed && self.arm_posterior(arm) >= 1.0 - (1.0 - self.params.confidence) / arms
     }
 
     /// Whether every arm is identified: the confident rule.
@@ -527,7 +584,7 @@ impl<T: Scores> Exact<T> {
     pub fn mismatches(&self, arm: usize, index: usize) -> Option<(u8, u8)> {
         let factor = self.factors.get(arm)?;
         let score = *self.scores.as_slice().get(factor.offset + index)?;
-        (score != DROPPED).then_some((score, factor.best))
+        (score < UNSCORED).then_some((score, factor.best))
     }
 
     /// Mismatches of the identified model, over all arms.
@@ -1106,7 +1163,9 @@ impl<T: Scores> Exact<T> {
     }
 
     /// Scores the moving arm's live candidates on the test `test` made from
-    /// `q0`, whose contact flag was `collided`.
+    /// `q0`, whose contact flag was `collided`; when the arm is sampled,
+    /// then more of its candidates on every test so far.
+    #[allow(clippy::too_many_arguments)]
     pub fn observe<S: ModelSpace>(
         &mut self,
         space: &S,
@@ -1115,6 +1174,7 @@ impl<T: Scores> Exact<T> {
         q0: &JointVector,
         test: &ExactTest,
         collided: bool,
+        rng: &mut dyn Rng,
     ) {
         self.uninformative = if test.gain > 0.0 {
             0
@@ -1141,7 +1201,7 @@ impl<T: Scores> Exact<T> {
                     .scores
                     .as_slice()
                     .get(factor.offset + next)
-                    .is_some_and(|&s| s != DROPPED);
+                    .is_some_and(|&s| s < UNSCORED);
                 // `chunk` is not full and `slices` is as long: never refused.
                 if live
                     && (chunk.push(next).is_err()
@@ -1174,11 +1234,23 @@ impl<T: Scores> Exact<T> {
                 if let Some(score) = self.scores.as_mut_slice().get_mut(factor.offset + index)
                     && wrong
                 {
-                    *score = score.saturating_add(1).min(DROPPED - 1);
+                    *score = score.saturating_add(1).min(MOST_MISMATCHES);
                 }
             }
         }
         self.rescore(arm);
+        if T::KEEPS_HISTORY && factor.sampled {
+            let recorded = Recorded {
+                q0: *q0,
+                target: test.target,
+                arm: test.arm,
+                collided,
+            };
+            // A store that keeps history is the condition of sampling.
+            if self.scores.record(recorded) {
+                self.explore(space, robot, &screened, arm, rng);
+            }
+        }
     }
 
     fn bounds<'r>(&self, robot: &'r Robot, arm: usize) -> Bounds<'r> {
@@ -1201,7 +1273,7 @@ impl<T: Scores> Exact<T> {
         else {
             return;
         };
-        let (mut best, mut best_index) = (DROPPED, 0);
+        let (mut best, mut best_index) = (UNSCORED, 0);
         for (i, &s) in scores.iter().enumerate() {
             if s < best {
                 (best, best_index) = (s, i);
@@ -1209,7 +1281,7 @@ impl<T: Scores> Exact<T> {
         }
         let mut dropped = 0;
         for s in scores.iter_mut() {
-            if *s != DROPPED && s.saturating_sub(best) > margin {
+            if *s < UNSCORED && s.saturating_sub(best) > margin {
                 *s = DROPPED;
             }
             dropped += usize::from(*s == DROPPED);

@@ -104,6 +104,115 @@ fn identifies_every_order_of_arm4_without_the_truth() {
     assert!(tests[23] <= 12, "slowest {}", tests[23]);
 }
 
+/// A store on the heap that keeps the tests made, as a host's does.
+#[derive(Clone, Debug, Default)]
+struct KeptScores {
+    scores: std::vec::Vec<u8>,
+    recorded: std::vec::Vec<Recorded>,
+}
+
+impl Scores for KeptScores {
+    const KEEPS_HISTORY: bool = true;
+
+    fn reset(&mut self, len: usize, value: u8) -> bool {
+        self.scores = std::vec![value; len];
+        self.recorded.clear();
+        true
+    }
+
+    fn as_slice(&self) -> &[u8] {
+        &self.scores
+    }
+
+    fn as_mut_slice(&mut self) -> &mut [u8] {
+        &mut self.scores
+    }
+
+    fn record(&mut self, test: Recorded) -> bool {
+        self.recorded.push(test);
+        true
+    }
+
+    fn recorded(&self) -> &[Recorded] {
+        &self.recorded
+    }
+}
+
+/// arm4's order problem with its arm sampled: 3 of its 24 orders scored
+/// from the first test (`sample_start`), more as the tests go.
+fn sampled_arm4(store_keeps_history: bool, truth: Model, seed: u64) -> crate::identify::Outcome {
+    let robot = testing::arm4();
+    let world = testing::arm4_world();
+    let start = JointVector::zeros(4).unwrap();
+    let space = OrderSpace::new(&robot).unwrap();
+    let mut params = params(Strategy::Exact);
+    params.exact.sampled_above = 6;
+    params.exact.sample_start = 3;
+    let mut plant = Plant::new(
+        robot.clone(),
+        world.clone(),
+        truth,
+        start,
+        0.01,
+        SensorPdf::Uniform,
+        seed,
+    )
+    .unwrap();
+    macro_rules! run {
+        ($store:ty) => {{
+            let mut identifier = Identifier::<OrderSpace, 12, 512, $store>::new(
+                robot, world, space, params, start, seed, None,
+            )
+            .unwrap();
+            loop {
+                match identifier.next_action() {
+                    Action::MoveTo(target) => {
+                        let moved = plant.execute(&target);
+                        identifier.observe(moved.collided, &moved.reading).unwrap();
+                    }
+                    Action::Finished(outcome) => break outcome,
+                }
+            }
+        }};
+    }
+    if store_keeps_history {
+        run!(KeptScores)
+    } else {
+        run!(InlineScores<64>)
+    }
+}
+
+#[test]
+fn a_sampled_arm_is_identified_from_a_few_candidates_and_their_neighbours() {
+    let robot = testing::arm4();
+    let space = OrderSpace::new(&robot).unwrap();
+    let mut exact = params(Strategy::Exact).exact;
+    exact.sampled_above = 6;
+    exact.sample_start = 3;
+    // Before the first test: every 8th order of 24 scored, no more.
+    let start = Exact::<KeptScores>::new(&space, &robot, exact).unwrap();
+    assert_eq!((start.candidates(), start.live()), (3, 3));
+    assert!(!start.confident());
+    for rank in 0..space.size() {
+        let truth = space.unrank(rank).unwrap();
+        let outcome = sampled_arm4(true, truth, rank);
+        assert_eq!(outcome.strategy, Strategy::Exact);
+        assert_eq!(outcome.reason, StopReason::Confident, "truth {truth}");
+        assert_eq!(outcome.fittest, truth, "truth {truth}");
+        assert!(outcome.models_examined <= 24);
+    }
+}
+
+#[test]
+fn an_arm_is_sampled_only_with_a_store_that_keeps_the_tests() {
+    let truth = OrderSpace::new(&testing::arm4())
+        .unwrap()
+        .unrank(5)
+        .unwrap();
+    assert_eq!(sampled_arm4(false, truth, 1).strategy, Strategy::Paper);
+    assert_eq!(sampled_arm4(true, truth, 1).strategy, Strategy::Exact);
+}
+
 #[test]
 fn falls_back_to_the_paper_strategy_when_the_space_does_not_fit() {
     let robot = testing::arm4();

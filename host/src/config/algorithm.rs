@@ -32,6 +32,8 @@ pub(super) fn parameter_key(error: &Error) -> &'static str {
             Parameter::ExactConfidence => "exact.confidence",
             Parameter::ExactCheckSpacing => "exact.check_spacing",
             Parameter::ExactPatience => "exact.patience",
+            Parameter::ExactSampledAbove => "exact.sampled_above",
+            Parameter::ExactSampleStart => "exact.sample_start",
         },
         Error::TruthNotInSpace
         | Error::StartOutsideLimits
@@ -123,6 +125,10 @@ pub struct ExactSection {
     /// Uninformative tests in a row after which the remaining candidates
     /// are reported indistinguishable.
     pub patience: u32,
+    /// An arm with more candidates than this is sampled.
+    pub sampled_above: usize,
+    /// Candidates of a sampled arm scored from the first test.
+    pub sample_start: usize,
 }
 
 impl Default for ExactSection {
@@ -135,6 +141,8 @@ impl Default for ExactSection {
             confidence: d.confidence,
             check_spacing: d.check_spacing,
             patience: d.patience,
+            sampled_above: d.sampled_above,
+            sample_start: d.sample_start,
         }
     }
 }
@@ -148,6 +156,8 @@ impl ExactSection {
             confidence: self.confidence,
             check_spacing: self.check_spacing,
             patience: self.patience,
+            sampled_above: self.sampled_above,
+            sample_start: self.sample_start,
         }
     }
 }
