@@ -114,46 +114,36 @@ fn every_test_of_the_exact_strategy_is_one_counted_plant_move() {
 }
 
 /// Where the default strategy samples, and where it hands over to the
-/// paper's: one arm of 9 modules (9! = 362,880 orders) is scored exactly,
-/// every candidate; with a tenth module (10! orders) the arm is sampled,
+/// paper's: one arm of 9 modules (snake9, 9! = 362,880 orders) is scored
+/// exactly, every candidate; snake10's arm of 10 (10! orders) is sampled,
 /// every 111th of its orders (32,692) scored from the first test; with an
-/// eleventh (11! = 39.9 million, more than the host keeps a score of) the
-/// paper's strategy runs.
+/// eleventh module (11! = 39.9 million, more than the host keeps a score
+/// of) the paper's strategy runs.
 #[test]
 fn one_arm_of_9_modules_is_scored_exactly_of_10_sampled_and_of_11_by_the_paper() {
-    let dir = std::env::temp_dir().join(format!("bodyschema-arm10-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("bodyschema-arm11-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let configs = format!("{}/../configs", env!("CARGO_MANIFEST_DIR"));
-    let nine = std::fs::read_to_string(format!("{configs}/snake9.toml")).unwrap();
-    let order = std::fs::read_to_string(format!("{configs}/snake9-order.toml")).unwrap();
+    let ten = std::fs::read_to_string(format!("{configs}/snake10.toml")).unwrap();
     let zeros = |n: usize| vec!["0.0"; n].join(", ");
-    // More pitches at the tool end: TOML appends them to the arm's modules.
-    let longer = |extra: usize| {
-        let mut robot = nine.replace(
-            &format!("start = [{}]", zeros(9)),
-            &format!("start = [{}]", zeros(9 + extra)),
-        );
-        for k in 0..extra {
-            robot += &format!(
-                "\n[[arm.module]]\nname = \"tool_pitch_{k}\"\n\
-                 joint = {{ kind = \"revolute\", axis = \"y\", lower = -1.9, upper = 1.9, velocity = 2.0 }}\n\
-                 next = {{ xyz = [0.0, 0.0, 0.10], rpy = [0.0, 0.0, 1.570796] }}\n\
-                 capsules = [{{ a = [0.0, 0.0, 0.0], b = [0.0, 0.0, 0.10], radius = 0.025 }}]\n"
-            );
-        }
-        let name = format!("snake{}", 9 + extra);
-        std::fs::write(dir.join(format!("{name}.toml")), robot).unwrap();
-        std::fs::write(
-            dir.join(format!("{name}-order.toml")),
-            order.replace(
-                "robot = \"snake9.toml\"",
-                &format!("robot = \"{name}.toml\""),
-            ),
-        )
-        .unwrap();
-        Problem::load(&dir.join(format!("{name}-order.toml")).to_string_lossy())
-            .unwrap_or_else(|e| panic!("{e}"))
-    };
+    // An eleventh module, a pitch: TOML appends it to the arm's modules.
+    let eleven = ten.replace(
+        &format!("start = [{}]", zeros(10)),
+        &format!("start = [{}]", zeros(11)),
+    ) + "\n[[arm.module]]\nname = \"tip_pitch\"\n\
+           joint = { kind = \"revolute\", axis = \"y\", lower = -1.9, upper = 1.9, velocity = 2.0 }\n\
+           next = { xyz = [0.0, 0.0, 0.08], rpy = [0.0, 0.0, 1.570796] }\n\
+           capsules = [{ a = [0.0, 0.0, 0.0], b = [0.0, 0.0, 0.08], radius = 0.02 }]\n";
+    assert_ne!(eleven, ten);
+    std::fs::write(dir.join("snake11.toml"), eleven).unwrap();
+    let order = std::fs::read_to_string(format!("{configs}/snake10-order.toml")).unwrap();
+    std::fs::write(
+        dir.join("snake11-order.toml"),
+        order.replace("robot = \"snake10.toml\"", "robot = \"snake11.toml\""),
+    )
+    .unwrap();
+    let eleven = Problem::load(&dir.join("snake11-order.toml").to_string_lossy());
+    std::fs::remove_dir_all(&dir).unwrap();
     let cases = [
         (
             problem("snake9-order.toml"),
@@ -162,14 +152,18 @@ fn one_arm_of_9_modules_is_scored_exactly_of_10_sampled_and_of_11_by_the_paper()
             false,
         ),
         (
-            longer(1),
+            problem("snake10-order.toml"),
             Strategy::Exact,
-            Some(3_628_800usize.div_ceil(111)),
+            Some(32_692),
             true,
         ),
-        (longer(2), Strategy::Paper, None, false),
+        (
+            eleven.unwrap_or_else(|e| panic!("{e}")),
+            Strategy::Paper,
+            None,
+            false,
+        ),
     ];
-    std::fs::remove_dir_all(&dir).unwrap();
     for (problem, strategy, scored, sampled) in cases {
         assert_eq!(problem.algorithm.strategy, StrategyName::Exact);
         // `simulate`, `identify` and `check` print these before they start.
