@@ -19,6 +19,8 @@ fn modules_that_commute_next_to_each_other_are_named() {
     );
     // One roll and a sideways stage; Baxter's joint frames are offset or turned.
     assert_eq!(commuting("snake9-order.toml"), None);
+    assert_eq!(commuting("snake10-order.toml"), None);
+    assert_eq!(commuting("wall7-order.toml"), None);
     assert_eq!(commuting("baxter-order.toml"), None);
     // The axes space keeps the order: nothing to swap.
     assert_eq!(commuting("gantry6-axes.toml"), None);
