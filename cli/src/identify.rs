@@ -297,6 +297,11 @@ fn print_report(problem: &Problem, args: &Args, report: &IdentifyReport) {
     for model in &report.tied {
         println!("tied: {model}");
     }
+    if report.tied_commute {
+        println!(
+            "tied: each differs only in the order of neighbouring modules that turn or slide about their own link axis: they commute, so the rest of the arm moves alike with any of them"
+        );
+    }
     println!(
         "tests {}, collisions {}, iterations {}, test length {:.2}, mean time per test {:.4} s",
         o.tests,
@@ -360,6 +365,7 @@ pub fn to_json(problem: &Problem, report: &IdentifyReport) -> serde_json::Value 
         "stop_rule_fired": report.confident,
         "stop_reason": format!("{:?}", o.reason),
         "tied": report.tied.iter().map(|m| m.to_string()).collect::<Vec<_>>(),
+        "tied_commute": report.tied_commute,
         "seed": report.seed,
         "start": report.start.as_slice(),
         "test_length": report.test_length,

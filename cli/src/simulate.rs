@@ -145,11 +145,12 @@ pub fn run(args: Args) -> Result<(), CliError> {
         summary.confident_fired - summary.confident_agreed
     );
     println!(
-        "tests: median {:.0}, largest {}; ended indistinguishable (exact strategy): {}, the truth among the models left in {}",
+        "tests: median {:.0}, largest {}; ended indistinguishable (exact strategy): {}, the truth among the models left in {}, the models left orders of commuting neighbours in {}",
         summary.tests_median,
         summary.tests_max,
         summary.indistinguishable,
-        summary.indistinguishable_truth_left
+        summary.indistinguishable_truth_left,
+        summary.indistinguishable_commuting
     );
     println!("wall time {:.1} s", summary.wall_s);
     if let Some(path) = &args.json {

@@ -16,7 +16,6 @@ use bodyschema_core::kinematics::{
 };
 use bodyschema_core::random::uniform;
 use bodyschema_core::space::ModelSpace;
-use nalgebra::Vector3;
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 
@@ -142,7 +141,7 @@ pub fn structural_warnings(problem: &Problem) -> Vec<String> {
                 }
                 let axial: Vec<&str> = positions
                     .clone()
-                    .filter(|&m| robot.module(m).is_some_and(is_axial))
+                    .filter(|&m| robot.module(m).is_some_and(Module::is_axial))
                     .map(name)
                     .collect();
                 if axial.len() >= 2 {
@@ -158,20 +157,6 @@ pub fn structural_warnings(problem: &Problem) -> Vec<String> {
         }
     }
     out
-}
-
-/// Whether `module` moves about or along its link's own z axis and hands
-/// that axis on to the next module unturned and unshifted: two such modules
-/// next to each other commute, whatever their joint values.
-fn is_axial(module: &Module) -> bool {
-    const TOLERANCE: f32 = 1e-5;
-    let to_next = &module.link.to_next;
-    let shift = to_next.translation.vector;
-    let z = to_next.rotation * Vector3::z();
-    module.joint.axis == Axis::Z
-        && shift.x.abs() < TOLERANCE
-        && shift.y.abs() < TOLERANCE
-        && (z - Vector3::z()).norm() < TOLERANCE
 }
 
 /// Whether the space has candidates with another axis at position `m`.
@@ -480,39 +465,6 @@ mod tests {
         let path = dir.join("problem.toml");
         std::fs::write(&path, problem).unwrap();
         Problem::load(path.to_str().unwrap()).unwrap()
-    }
-
-    #[test]
-    fn a_module_is_axial_when_it_moves_about_its_link_axis_and_passes_it_on() {
-        use bodyschema_core::geometry::Pose;
-        use bodyschema_core::kinematics::{Joint, JointKind, Link};
-        let module = |kind, axis, to_next| Module {
-            joint: Joint {
-                kind,
-                axis,
-                lower: -1.0,
-                upper: 1.0,
-                max_velocity: 1.0,
-                accuracy: 0.001,
-            },
-            link: Link {
-                to_next,
-                capsules: heapless::Vec::new(),
-            },
-        };
-        // A link 0.2 m long, then turned by `rotation` (axis times angle).
-        let next = |x, rotation| Pose::new(Vector3::new(x, 0.0, 0.2), rotation);
-        let along_z = next(0.0, Vector3::zeros());
-        let twisted = next(0.0, Vector3::new(0.0, 0.0, 1.5));
-        assert!(is_axial(&module(JointKind::Revolute, Axis::Z, along_z)));
-        assert!(is_axial(&module(JointKind::Prismatic, Axis::Z, along_z)));
-        // A twist about the link axis keeps it.
-        assert!(is_axial(&module(JointKind::Revolute, Axis::Z, twisted)));
-        assert!(!is_axial(&module(JointKind::Revolute, Axis::Y, along_z)));
-        let offset = next(0.03, Vector3::zeros());
-        assert!(!is_axial(&module(JointKind::Revolute, Axis::Z, offset)));
-        let pitched = next(0.0, Vector3::new(0.3, 0.0, 0.0));
-        assert!(!is_axial(&module(JointKind::Revolute, Axis::Z, pitched)));
     }
 
     #[test]

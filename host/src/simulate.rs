@@ -128,6 +128,10 @@ pub struct TrialResult {
     /// Whether the truth was among the models the run could not tell from
     /// the one it reported (exact strategy; the reported one included).
     pub truth_tied: bool,
+    /// Whether models were tied with the reported one and each differed
+    /// from it only in the order of neighbouring modules that commute
+    /// ([`bodyschema_core::exact::Exact::ties_commute`]).
+    pub ties_commute: bool,
 }
 
 impl TrialResult {
@@ -229,6 +233,9 @@ pub fn run_trial(
     let truth_tied = identifier
         .exact()
         .is_some_and(|exact| exact.ties_best(&problem.space, &truth));
+    let ties_commute = identifier
+        .exact()
+        .is_some_and(|exact| exact.ties_commute(&problem.space, &problem.setup.robot));
     Ok(TrialResult {
         trial,
         truth,
@@ -238,6 +245,7 @@ pub fn run_trial(
         fittest_wrong_by_iteration: by_iteration,
         sensor_errors,
         truth_tied,
+        ties_commute,
     })
 }
 
@@ -334,6 +342,9 @@ pub struct Summary {
     /// rule), and in how many of them the truth was among the models left.
     pub indistinguishable: usize,
     pub indistinguishable_truth_left: usize,
+    /// Of those, the trials whose models left all differed from the
+    /// reported one only in the order of neighbouring modules that commute.
+    pub indistinguishable_commuting: usize,
     /// Trials in which the confident rule fired, and how often on the truth.
     pub confident_fired: usize,
     pub confident_agreed: usize,
@@ -405,6 +416,10 @@ impl Summary {
                 .iter()
                 .filter(|r| r.outcome.reason == StopReason::Indistinguishable && r.truth_tied)
                 .count(),
+            indistinguishable_commuting: results
+                .iter()
+                .filter(|r| r.outcome.reason == StopReason::Indistinguishable && r.ties_commute)
+                .count(),
             config: problem.name(),
             space: format!("{:?}", problem.space_name).to_lowercase(),
             population: params.population,
@@ -454,6 +469,7 @@ impl Summary {
             "tests_max": self.tests_max,
             "indistinguishable": self.indistinguishable,
             "indistinguishable_truth_left": self.indistinguishable_truth_left,
+            "indistinguishable_commuting": self.indistinguishable_commuting,
             "space": self.space,
             "population": self.population,
             "alpha": self.alpha,

@@ -631,6 +631,21 @@ impl<T: Scores> Exact<T> {
         })
     }
 
+    /// Whether models are tied with [`Exact::best`] ([`Exact::tied`]) and
+    /// each differs from it only in the order of neighbouring modules that
+    /// turn or slide about their own link axis and pass it on
+    /// ([`crate::kinematics::Module::is_axial_about`]): such modules
+    /// commute, so every tied model moves the rest of its arm alike, and
+    /// they differ only in where those modules' links sit.
+    pub fn ties_commute<S: ModelSpace>(&self, space: &S, robot: &Robot) -> bool {
+        let Some(best) = self.best(space) else {
+            return false;
+        };
+        let key = commuting_key(robot, &best);
+        let mut tied = self.tied(space).peekable();
+        tied.peek().is_some() && tied.all(|model| commuting_key(robot, &model) == key)
+    }
+
     /// The model made of each arm's best candidate (ties: the lowest rank).
     pub fn best<S: ModelSpace>(&self, space: &S) -> Option<Model> {
         let rank = self
@@ -1290,6 +1305,34 @@ impl<T: Scores> Exact<T> {
         factor.best_index = best_index;
         factor.dropped = dropped;
     }
+}
+
+/// `model` with each run of neighbouring axial slots of an arm (see
+/// [`Exact::ties_commute`]) in module order: the same for two models that
+/// differ only in the order of such neighbours.
+fn commuting_key(robot: &Robot, model: &Model) -> Model {
+    let mut key = *model;
+    let axial = |slot: &Slot| {
+        robot
+            .module(usize::from(slot.module))
+            .is_some_and(|m| m.is_axial_about(slot.axis))
+    };
+    for arm in robot.arms() {
+        let Some(slots) = key.slots_mut().get_mut(arm.positions()) else {
+            continue;
+        };
+        let mut start = 0;
+        while start < slots.len() {
+            let run = slots
+                .get(start..)
+                .map_or(0, |rest| rest.iter().take_while(|s| axial(s)).count());
+            if let Some(run) = slots.get_mut(start..start + run) {
+                run.sort_unstable();
+            }
+            start += run.max(1);
+        }
+    }
+    key
 }
 
 fn shared_prefix(a: &[Slot], b: &[Slot]) -> usize {

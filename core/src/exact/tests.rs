@@ -446,3 +446,48 @@ fn only_an_identified_still_arm_is_touched_for_sure_and_only_beyond_its_margin()
     assert!(still.near(&beside(0.0, -0.01)));
     assert!(!still.near(&beside(0.0, 0.01)));
 }
+
+#[test]
+fn tied_models_commute_when_they_differ_only_in_neighbouring_axial_modules() {
+    use crate::kinematics::{Arm, Axis, Slot};
+    use crate::testing::straight_module;
+    // Straight modules: those about z turn about their own link axis.
+    let modules = [
+        straight_module(0.2, 0.04, Axis::Z, 0.001),
+        straight_module(0.3, 0.04, Axis::Z, 0.001),
+        straight_module(0.25, 0.04, Axis::Y, 0.001),
+        straight_module(0.15, 0.04, Axis::Z, 0.001),
+    ];
+    let arm = Arm {
+        mount: crate::geometry::Pose::identity(),
+        first: 0,
+        len: 4,
+    };
+    let robot = Robot::new(&modules, &[arm], 1).unwrap();
+    let space = OrderSpace::new(&robot).unwrap();
+    let order = |modules: [u8; 4]| {
+        let slots = modules.map(|module| Slot {
+            module,
+            axis: robot.module(usize::from(module)).unwrap().joint.axis,
+        });
+        Model::from_slots(&slots).unwrap()
+    };
+    let mut exact = Exact::<InlineScores<64>>::new(&space, &robot, ExactParams::DEFAULT).unwrap();
+    let tie = |exact: &mut Exact<InlineScores<64>>, models: &[[u8; 4]]| {
+        exact.scores.as_mut_slice().fill(1);
+        for &m in models {
+            let rank = space.rank(&order(m)).unwrap() as usize;
+            exact.scores.as_mut_slice()[rank] = 0;
+        }
+        exact.rescore(0);
+    };
+    tie(&mut exact, &[[0, 1, 2, 3]]);
+    assert!(!exact.ties_commute(&space, &robot), "nothing tied");
+    tie(&mut exact, &[[0, 1, 2, 3], [1, 0, 2, 3]]);
+    assert!(exact.ties_commute(&space, &robot));
+    // Module 3 is axial too, but the pitch between keeps it apart.
+    tie(&mut exact, &[[0, 1, 2, 3], [1, 0, 2, 3], [0, 1, 3, 2]]);
+    assert!(!exact.ties_commute(&space, &robot));
+    tie(&mut exact, &[[2, 0, 1, 3], [2, 1, 0, 3], [2, 3, 1, 0], [2, 0, 3, 1]]);
+    assert!(exact.ties_commute(&space, &robot), "a run of three");
+}

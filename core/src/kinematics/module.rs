@@ -74,8 +74,38 @@ pub struct Link {
     pub capsules: heapless::Vec<Capsule, MAX_LINK_CAPSULES>,
 }
 
+impl Link {
+    /// Whether the link hands its own z axis on to the next module
+    /// unturned and unshifted: `to_next` only moves along z and turns about
+    /// it.
+    pub fn passes_on_z(&self) -> bool {
+        const TOLERANCE: f32 = 1e-5;
+        let shift = self.to_next.translation.vector;
+        let z = self.to_next.rotation * Vector::z();
+        libm::fabsf(shift.x) < TOLERANCE
+            && libm::fabsf(shift.y) < TOLERANCE
+            && libm::fabsf(z.x) < TOLERANCE
+            && libm::fabsf(z.y) < TOLERANCE
+            && z.z > 0.0
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub struct Module {
     pub joint: Joint,
     pub link: Link,
+}
+
+impl Module {
+    /// Whether the module, its joint about (or along) `axis`, turns or
+    /// slides about its link's own z axis and passes that axis on: two such
+    /// modules next to each other commute, whatever their joint values.
+    pub fn is_axial_about(&self, axis: Axis) -> bool {
+        axis == Axis::Z && self.link.passes_on_z()
+    }
+
+    /// [`Module::is_axial_about`] its own axis.
+    pub fn is_axial(&self) -> bool {
+        self.is_axial_about(self.joint.axis)
+    }
 }

@@ -399,3 +399,39 @@ fn motions_of_some_joints_are_those_of_all_and_the_rest_at_rest() {
         }
     }
 }
+
+#[test]
+fn a_module_is_axial_when_it_moves_about_its_link_axis_and_passes_it_on() {
+    let module = |kind, axis, to_next| Module {
+        joint: Joint {
+            kind,
+            axis,
+            lower: -1.0,
+            upper: 1.0,
+            max_velocity: 1.0,
+            accuracy: 0.001,
+        },
+        link: Link {
+            to_next,
+            capsules: heapless::Vec::new(),
+        },
+    };
+    // A link 0.2 m long, then turned by `rotation` (axis times angle).
+    let next = |x, rotation| Pose::new(Vector::new(x, 0.0, 0.2), rotation);
+    let along_z = next(0.0, Vector::zeros());
+    let twisted = next(0.0, Vector::new(0.0, 0.0, 1.5));
+    assert!(module(JointKind::Revolute, Axis::Z, along_z).is_axial());
+    assert!(module(JointKind::Prismatic, Axis::Z, along_z).is_axial());
+    // A twist about the link axis keeps it.
+    assert!(module(JointKind::Revolute, Axis::Z, twisted).is_axial());
+    assert!(!module(JointKind::Revolute, Axis::Y, along_z).is_axial());
+    // The same module as the axes space may turn it: about z only.
+    let pitch = module(JointKind::Revolute, Axis::Y, along_z);
+    assert!(pitch.is_axial_about(Axis::Z) && !pitch.is_axial_about(Axis::X));
+    let offset = next(0.03, Vector::zeros());
+    assert!(!module(JointKind::Revolute, Axis::Z, offset).is_axial());
+    let pitched = next(0.0, Vector::new(0.3, 0.0, 0.0));
+    assert!(!module(JointKind::Revolute, Axis::Z, pitched).is_axial());
+    let flipped = next(0.0, Vector::new(core::f32::consts::PI, 0.0, 0.0));
+    assert!(!module(JointKind::Revolute, Axis::Z, flipped).is_axial());
+}

@@ -175,6 +175,7 @@ pub(crate) mod tests {
             tests_max: 1500,
             indistinguishable: 0,
             indistinguishable_truth_left: 0,
+            indistinguishable_commuting: 0,
             confident_fired: 0,
             confident_agreed: 0,
             reexamined: 0,

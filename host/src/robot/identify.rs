@@ -86,6 +86,10 @@ pub struct IdentifyReport {
     /// Models the tests could not tell from `model` (exact strategy): each
     /// differs from it in one arm and has as few mismatches.
     pub tied: Vec<Model>,
+    /// Whether each tied model differs from `model` only in the order of
+    /// neighbouring modules that commute (they move the rest of the arm
+    /// alike).
+    pub tied_commute: bool,
     pub discovery: Discovery,
     /// The start readings, in module order.
     pub start: JointVector,
@@ -263,19 +267,19 @@ pub fn identify(
     let summary = session.finish();
     let confident = outcome.reason == StopReason::Confident;
     let model = outcome.confident.map_or(outcome.fittest, |(_, m)| m);
-    let tied = if confident {
-        Vec::new()
-    } else {
-        identifier
-            .exact()
-            .map(|exact| exact.tied(&problem.space).collect())
-            .unwrap_or_default()
+    let (tied, tied_commute) = match identifier.exact() {
+        Some(exact) if !confident => (
+            exact.tied(&problem.space).collect(),
+            exact.ties_commute(&problem.space, &problem.setup.robot),
+        ),
+        _ => (Vec::new(), false),
     };
     Ok(IdentifyReport {
         outcome,
         model,
         confident,
         tied,
+        tied_commute,
         discovery,
         start,
         seed,
