@@ -488,6 +488,9 @@ fn tied_models_commute_when_they_differ_only_in_neighbouring_axial_modules() {
     // Module 3 is axial too, but the pitch between keeps it apart.
     tie(&mut exact, &[[0, 1, 2, 3], [1, 0, 2, 3], [0, 1, 3, 2]]);
     assert!(!exact.ties_commute(&space, &robot));
-    tie(&mut exact, &[[2, 0, 1, 3], [2, 1, 0, 3], [2, 3, 1, 0], [2, 0, 3, 1]]);
+    tie(
+        &mut exact,
+        &[[2, 0, 1, 3], [2, 1, 0, 3], [2, 3, 1, 0], [2, 0, 3, 1]],
+    );
     assert!(exact.ties_commute(&space, &robot), "a run of three");
 }
