@@ -58,6 +58,10 @@
 //! [`STILL_CAPSULES`] posed capsules), next to [`MAX_SAMPLE`] arm slices
 //! (a byte per slot, 4 KB).
 //!
+//! An arm with more candidates than [`ExactParams::sampled_above`] (10
+//! modules) is not scored whole on every test but sampled, when the store
+//! keeps the tests made ([`Scores::KEEPS_HISTORY`]; see `sampled.rs`).
+//!
 //! Not here: the schedule of iterations and when a run stops
 //! ([`crate::identify`]).
 
