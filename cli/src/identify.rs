@@ -22,8 +22,8 @@ use bodyschema_host::simulate::trial_truth;
 use bodyschema_sim::SimOptions;
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::Instant;
 
@@ -202,12 +202,26 @@ impl Modules {
     }
 }
 
+/// The process's Ctrl-C flag. A process can install one handler only: the
+/// first run installs it, and every run in the process shares its flag,
+/// so that a Ctrl-C stops them all (and any started after it).
+fn interrupt_flag() -> Result<Arc<AtomicBool>, CliError> {
+    static FLAG: Mutex<Option<Arc<AtomicBool>>> = Mutex::new(None);
+    let mut installed = FLAG.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    if let Some(flag) = installed.as_ref() {
+        return Ok(Arc::clone(flag));
+    }
+    let flag = Arc::new(AtomicBool::new(false));
+    let handler = Arc::clone(&flag);
+    ctrlc::set_handler(move || handler.store(true, Ordering::Relaxed))
+        .map_err(|e| format!("cannot install the Ctrl-C handler: {e}"))?;
+    *installed = Some(Arc::clone(&flag));
+    Ok(flag)
+}
+
 /// Runs the driver and the identifier on `bus`.
 fn drive(problem: &Problem, args: &Args, bus: Box<dyn Bus>) -> Result<IdentifyReport, CliError> {
-    let interrupt = Arc::new(AtomicBool::new(false));
-    let flag = Arc::clone(&interrupt);
-    ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))
-        .map_err(|e| format!("cannot install the Ctrl-C handler: {e}"))?;
+    let interrupt = interrupt_flag()?;
     let log: Option<FrameLog> = match &args.log {
         Some(path) => {
             let file = std::fs::File::create(path)

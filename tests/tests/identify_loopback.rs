@@ -1,6 +1,7 @@
 //! `bodyschema identify --loopback`: the command itself, in this process,
 //! against the modules it starts on the in-process bus. Its own test binary,
-//! because the command installs the process's Ctrl-C handler.
+//! because the command installs the process's Ctrl-C handler (once: the
+//! runs here share it).
 
 use bodyschema_host::log::parse_log;
 use bodyschema_tests::{problem, seeded_truth};
@@ -76,4 +77,69 @@ fn loopback_and_iface_exclude_each_other_and_truth_needs_loopback() {
     ] {
         assert!(with(bad).is_err(), "{bad:?}");
     }
+}
+
+/// Two rolls about their own link axis, of one radius, next to each other
+/// in the truth: swapped, the arm has the same shape at every
+/// configuration. The run ends with the two orders tied, and says that
+/// they differ only in the order of modules that commute.
+#[test]
+fn identify_loopback_says_when_the_models_left_are_commuting_twins() {
+    let dir = std::env::temp_dir().join(format!("bodyschema-twins-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let module = |name: &str, axis: &str, length: f32| {
+        format!(
+            "[[arm.module]]\nname = \"{name}\"\n\
+             joint = {{ kind = \"revolute\", axis = \"{axis}\", lower = -2.5, upper = 2.5, velocity = 2.0 }}\n\
+             next = {{ xyz = [0.0, 0.0, {length}], rpy = [0.0, 0.0, 0.0] }}\n\
+             capsules = [{{ a = [0.0, 0.0, 0.0], b = [0.0, 0.0, {length}], radius = 0.04 }}]\n\n"
+        )
+    };
+    let robot = "neighbour_skip = 1\nstart = [0.0, 0.0, 0.0]\n[defaults]\naccuracy = 0.0017\n\n\
+                 [[arm]]\nname = \"arm\"\nmount = { xyz = [0.0, 0.0, 0.1], rpy = [0.0, 0.0, 0.0] }\n\n"
+        .to_string()
+        + &module("pitch", "y", 0.3)
+        + &module("roll_a", "z", 0.2)
+        + &module("roll_b", "z", 0.25)
+        + "[[obstacle]]\nname = \"floor\"\nhalf_space = { normal = [0.0, 0.0, 1.0], offset = 0.0 }\n\n\
+           [[obstacle]]\nname = \"post\"\nbox = { min = [0.3, -0.1, 0.0], max = [0.5, 0.1, 0.6] }\n";
+    std::fs::write(dir.join("twins.toml"), robot).unwrap();
+    let order = std::fs::read_to_string(format!(
+        "{}/../configs/arm4-order.toml",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+    .replace("robot = \"arm4.toml\"", "robot = \"twins.toml\"")
+        + "\n[exact]\npatience = 5\n";
+    std::fs::write(dir.join("twins-order.toml"), order).unwrap();
+    let (config, json) = (dir.join("twins-order.toml"), dir.join("run.json"));
+    let args = [
+        "bodyschema",
+        "identify",
+        "--loopback",
+        "--config",
+        config.to_str().unwrap(),
+        "--truth",
+        "0y 1z 2z",
+        "--speed",
+        "1000",
+        "--json",
+        json.to_str().unwrap(),
+    ];
+    bodyschema::Cli::try_parse_from(args)
+        .unwrap()
+        .run()
+        .unwrap();
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(record["stop_reason"], "Indistinguishable", "{record}");
+    let tied = record["tied"].as_array().unwrap().iter();
+    let mut left: Vec<&str> = std::iter::once(&record["model"])
+        .chain(tied)
+        .map(|m| m.as_str().unwrap())
+        .collect();
+    left.sort_unstable();
+    assert_eq!(left, ["[0y 1z 2z]", "[0y 2z 1z]"]);
+    assert_eq!(record["tied_commute"], true);
 }
