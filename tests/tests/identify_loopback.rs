@@ -7,33 +7,31 @@ use bodyschema_host::log::parse_log;
 use bodyschema_tests::{problem, seeded_truth};
 use clap::Parser;
 
+/// Runs `bodyschema identify --loopback --config CONFIG --speed 1000`
+/// with `extra` flags, its JSON record into `json`; the record.
+#[allow(clippy::unwrap_used, reason = "a test helper: a panic fails its test")]
+fn identify_loopback(config: &str, json: &std::path::Path, extra: &[&str]) -> serde_json::Value {
+    let base = ["bodyschema", "identify", "--loopback", "--config", config];
+    let tail = ["--speed", "1000", "--json", json.to_str().unwrap()];
+    let args: Vec<&str> = base.iter().chain(extra).chain(&tail).copied().collect();
+    bodyschema::Cli::try_parse_from(args)
+        .unwrap()
+        .run()
+        .unwrap();
+    serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap()
+}
+
 #[test]
 fn identify_loopback_finds_the_simulated_truth_and_says_so() {
     let dir = std::env::temp_dir().join(format!("bodyschema-loopback-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (json, log) = (dir.join("run.json"), dir.join("run.log"));
     let config = format!("{}/../configs/arm4-order.toml", env!("CARGO_MANIFEST_DIR"));
-    let args = [
-        "bodyschema",
-        "identify",
-        "--loopback",
-        "--config",
+    let record = identify_loopback(
         &config,
-        "--seed",
-        "1",
-        "--speed",
-        "1000",
-        "--json",
-        json.to_str().unwrap(),
-        "--log",
-        log.to_str().unwrap(),
-    ];
-    bodyschema::Cli::try_parse_from(args)
-        .unwrap()
-        .run()
-        .unwrap();
-    let record: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        &json,
+        &["--seed", "1", "--log", log.to_str().unwrap()],
+    );
     // The truth is the one `bodyschema-sim --seed 1` draws; the loopback
     // identification of arm4 with seed 1 finds it (as the loopback
     // integration test does, driver and simulator wired by hand).
@@ -113,25 +111,7 @@ fn identify_loopback_says_when_the_models_left_are_commuting_twins() {
         + "\n[exact]\npatience = 5\n";
     std::fs::write(dir.join("twins-order.toml"), order).unwrap();
     let (config, json) = (dir.join("twins-order.toml"), dir.join("run.json"));
-    let args = [
-        "bodyschema",
-        "identify",
-        "--loopback",
-        "--config",
-        config.to_str().unwrap(),
-        "--truth",
-        "0y 1z 2z",
-        "--speed",
-        "1000",
-        "--json",
-        json.to_str().unwrap(),
-    ];
-    bodyschema::Cli::try_parse_from(args)
-        .unwrap()
-        .run()
-        .unwrap();
-    let record: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let record = identify_loopback(config.to_str().unwrap(), &json, &["--truth", "0y 1z 2z"]);
     std::fs::remove_dir_all(&dir).unwrap();
     assert_eq!(record["stop_reason"], "Indistinguishable", "{record}");
     let tied = record["tied"].as_array().unwrap().iter();

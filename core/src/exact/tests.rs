@@ -50,6 +50,17 @@ fn run_order<const E: usize>(
     truth: Model,
     seed: u64,
 ) -> crate::identify::Outcome {
+    run_order_with::<InlineScores<E>>(robot, world, truth, seed, params(Strategy::Exact))
+}
+
+/// [`run_order`] with the scores in `T` and the parameters `params`.
+fn run_order_with<T: Scores>(
+    robot: &Robot,
+    world: &World,
+    truth: Model,
+    seed: u64,
+    params: Params,
+) -> crate::identify::Outcome {
     let start = JointVector::zeros(robot.modules().len()).unwrap();
     let space = OrderSpace::new(robot).unwrap();
     let mut plant = Plant::new(
@@ -62,11 +73,11 @@ fn run_order<const E: usize>(
         seed,
     )
     .unwrap();
-    let mut identifier = Small::<E>::new(
+    let mut identifier = Identifier::<OrderSpace, 12, 512, T>::new(
         robot.clone(),
         world.clone(),
         space,
-        params(Strategy::Exact),
+        params,
         start,
         seed,
         None,
@@ -141,44 +152,14 @@ impl Scores for KeptScores {
 /// arm4's order problem with its arm sampled: 3 of its 24 orders scored
 /// from the first test (`sample_start`), more as the tests go.
 fn sampled_arm4(store_keeps_history: bool, truth: Model, seed: u64) -> crate::identify::Outcome {
-    let robot = testing::arm4();
-    let world = testing::arm4_world();
-    let start = JointVector::zeros(4).unwrap();
-    let space = OrderSpace::new(&robot).unwrap();
+    let (robot, world) = (testing::arm4(), testing::arm4_world());
     let mut params = params(Strategy::Exact);
     params.exact.sampled_above = 6;
     params.exact.sample_start = 3;
-    let mut plant = Plant::new(
-        robot.clone(),
-        world.clone(),
-        truth,
-        start,
-        0.01,
-        SensorPdf::Uniform,
-        seed,
-    )
-    .unwrap();
-    macro_rules! run {
-        ($store:ty) => {{
-            let mut identifier = Identifier::<OrderSpace, 12, 512, $store>::new(
-                robot, world, space, params, start, seed, None,
-            )
-            .unwrap();
-            loop {
-                match identifier.next_action() {
-                    Action::MoveTo(target) => {
-                        let moved = plant.execute(&target);
-                        identifier.observe(moved.collided, &moved.reading).unwrap();
-                    }
-                    Action::Finished(outcome) => break outcome,
-                }
-            }
-        }};
-    }
     if store_keeps_history {
-        run!(KeptScores)
+        run_order_with::<KeptScores>(&robot, &world, truth, seed, params)
     } else {
-        run!(InlineScores<64>)
+        run_order_with::<InlineScores<64>>(&robot, &world, truth, seed, params)
     }
 }
 
