@@ -365,6 +365,18 @@ enum Verdict {
     Uncertain,
 }
 
+impl Verdict {
+    /// Whether the contact flag `collided` contradicts the verdict (an
+    /// uncertain one it never does).
+    fn contradicts(self, collided: bool) -> bool {
+        match self {
+            Verdict::Touches => !collided,
+            Verdict::Free => collided,
+            Verdict::Uncertain => false,
+        }
+    }
+}
+
 type Slice = heapless::Vec<Slot, MAX_MODULES>;
 
 /// Per-arm scores of every candidate, kept in `T`.
@@ -457,26 +469,22 @@ impl<T: Scores> Exact<T> {
         if usize::try_from(total) != Ok(offset) || !self.scores.reset(offset, 0) {
             return false;
         }
-        let history = T::KEEPS_HISTORY;
-        for factor in &mut self.factors {
-            if !factor.sampled {
-                continue;
-            }
-            let Some(scores) = self
-                .scores
-                .as_mut_slice()
-                .get_mut(factor.offset..factor.offset + factor.size)
-            else {
-                return false;
-            };
-            if !history {
+        for factor in self.factors.iter().filter(|f| f.sampled) {
+            if !T::KEEPS_HISTORY {
                 return false;
             }
             let stride = factor.size.div_ceil(params.sample_start).max(1);
-            for (i, score) in scores.iter_mut().enumerate() {
+            let arm = factor.offset..factor.offset + factor.size;
+            for (i, score) in self
+                .scores
+                .as_mut_slice()
+                .get_mut(arm)
+                .unwrap_or_default()
+                .iter_mut()
+                .enumerate()
+            {
                 if i % stride != 0 {
                     *score = UNSCORED;
-                    factor.unscored += 1;
                 }
             }
         }
@@ -510,6 +518,10 @@ impl<T: Scores> Exact<T> {
         }
         self.uninformative = 0;
         self.still.clear();
+        // Counts each arm's unscored candidates (none but a sampled arm's).
+        for arm in 0..self.factors.len() {
+            self.rescore(arm);
+        }
         true
     }
 
@@ -1245,13 +1257,8 @@ impl<T: Scores> Exact<T> {
                 verdicts,
             );
             for (&index, verdict) in chunk.iter().zip(verdicts.iter()) {
-                let wrong = match verdict {
-                    Verdict::Touches => !collided,
-                    Verdict::Free => collided,
-                    Verdict::Uncertain => false,
-                };
                 if let Some(score) = self.scores.as_mut_slice().get_mut(factor.offset + index)
-                    && wrong
+                    && verdict.contradicts(collided)
                 {
                     *score = score.saturating_add(1).min(MOST_MISMATCHES);
                 }
@@ -1279,7 +1286,8 @@ impl<T: Scores> Exact<T> {
         }
     }
 
-    /// Finds arm `arm`'s best again and drops the candidates too far behind.
+    /// Finds arm `arm`'s best again, drops the candidates too far behind,
+    /// and counts those dropped and those not scored yet.
     fn rescore(&mut self, arm: usize) {
         let margin = self.margin;
         let Some(factor) = self.factors.get_mut(arm) else {
@@ -1298,16 +1306,18 @@ impl<T: Scores> Exact<T> {
                 (best, best_index) = (s, i);
             }
         }
-        let mut dropped = 0;
+        let (mut dropped, mut unscored) = (0, 0);
         for s in scores.iter_mut() {
             if *s < UNSCORED && s.saturating_sub(best) > margin {
                 *s = DROPPED;
             }
             dropped += usize::from(*s == DROPPED);
+            unscored += usize::from(*s == UNSCORED);
         }
         factor.best = best;
         factor.best_index = best_index;
         factor.dropped = dropped;
+        factor.unscored = unscored;
     }
 }
 

@@ -166,13 +166,8 @@ impl<T: Scores> Exact<T> {
                 verdicts,
             );
             for (&k, verdict) in members.iter().zip(verdicts.iter()) {
-                let wrong = match verdict {
-                    Verdict::Touches => !test.collided,
-                    Verdict::Free => test.collided,
-                    Verdict::Uncertain => false,
-                };
                 if let Some(m) = mismatches.get_mut(k)
-                    && wrong
+                    && verdict.contradicts(test.collided)
                 {
                     *m = m.saturating_add(1).min(MOST_MISMATCHES);
                 }
@@ -180,23 +175,14 @@ impl<T: Scores> Exact<T> {
         }
         let deepest = self.deepest_relevant();
         let mut matters = false;
-        let mut dropped = 0;
         for (&index, &m) in batch.iter().zip(&mismatches) {
             let Some(score) = self.scores.as_mut_slice().get_mut(factor.offset + index) else {
                 continue;
             };
-            if m > limit {
-                *score = DROPPED;
-                dropped += 1;
-            } else {
-                *score = m;
-                matters |= m.saturating_sub(factor.best) <= deepest;
-            }
+            *score = if m > limit { DROPPED } else { m };
+            matters |= m <= limit && m.saturating_sub(factor.best) <= deepest;
         }
-        if let Some(factor) = self.factors.get_mut(arm) {
-            factor.unscored = factor.unscored.saturating_sub(batch.len());
-            factor.dropped += dropped;
-        }
+        // Counted again by the rescore that ends the exploration.
         matters
     }
 }
