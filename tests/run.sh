@@ -5,9 +5,10 @@
 #      (builds the firmware, and so the no_std core, for
 #      thumbv7em-none-eabihf, and checks the Baxter runs under
 #      qemu-system-arm against the RAM, flash and selection-time budgets),
-#   3. identification over a real SocketCAN vcan0 bus: in a qemu VM with
-#      Debian's kernel where this kernel has no vcan (tests/vm/), directly
-#      on the host where it has.
+#   3. after the workspace tests, while step 2 goes on, identification
+#      over a real SocketCAN vcan0 bus: in a qemu VM with Debian's kernel
+#      where this kernel has no vcan (tests/vm/), directly on the host
+#      where it has.
 # Each step prints its own summary line and, when it ends, its wall time and
 # the CPU time (user + sys) of its processes; the last line sums them up.
 # The script stops at the first failure.
@@ -42,9 +43,10 @@ step setup
 rustup target list --installed | grep -qx thumbv7em-none-eabihf || rustup target add thumbv7em-none-eabihf
 
 # The firmware's build and its single-threaded qemu runs leave a core idle
-# most of the time: they run beside the workspace tests, their output held
-# back and printed when the tests are done.
-step test+mcu "cargo test --workspace, and beside it the identifier on an emulated Cortex-M4F"
+# most of the time: they run beside the workspace tests and then beside
+# the vcan0 identification, their output held back and printed when those
+# are done.
+step test+mcu+vcan "cargo test --workspace, beside it the identifier on an emulated Cortex-M4F"
 mcu_log=$(mktemp)
 # In a process group of its own, so that a failure or Ctrl-C here also
 # stops its qemu runs (set -e: a failed workspace test ends the script).
@@ -52,18 +54,17 @@ setsid bash tests/mcu.sh >"$mcu_log" 2>&1 &
 mcu_pid=$!
 trap 'kill -- "-$mcu_pid" 2>/dev/null || true; rm -f "$mcu_log"' EXIT
 cargo test --workspace
+if ip link show vcan0 >/dev/null 2>&1; then
+    echo "== the in-process vcan0 test (vcan0 exists here)"
+    cargo test -p bodyschema-tests --test integration -- --ignored vcan::
+fi
+echo "== identify over vcan0 (tests/mcu.sh goes on beside it)"
+tests/vcan-identify.sh --host-if-possible
 mcu_status=0
 wait "$mcu_pid" || mcu_status=$?
 echo "== the identifier on an emulated Cortex-M4F (tests/mcu.sh)"
 cat "$mcu_log"
 [ "$mcu_status" -eq 0 ] || { echo "run.sh: tests/mcu.sh failed" >&2; exit "$mcu_status"; }
-if ip link show vcan0 >/dev/null 2>&1; then
-    step vcan0-test "the in-process vcan0 test (vcan0 exists here)"
-    cargo test -p bodyschema-tests --test integration -- --ignored vcan::
-fi
-
-step vcan "identify over vcan0"
-tests/vcan-identify.sh --host-if-possible
 step
 
 total=$(awk -v a="$started" -v b="$EPOCHREALTIME" 'BEGIN { printf "%.0f", b - a }')
