@@ -45,12 +45,13 @@ rustup target list --installed | grep -qx thumbv7em-none-eabihf || rustup target
 # The firmware's build and its single-threaded qemu runs leave a core idle
 # most of the time: they run beside the workspace tests and then beside
 # the vcan0 identification, their output held back and printed when those
-# are done.
+# are done. At the lowest priority: they take the cores the others leave
+# (their figures count instructions, not seconds).
 step test+mcu+vcan "cargo test --workspace, beside it the identifier on an emulated Cortex-M4F"
 mcu_log=$(mktemp)
 # In a process group of its own, so that a failure or Ctrl-C here also
 # stops its qemu runs (set -e: a failed workspace test ends the script).
-setsid bash tests/mcu.sh >"$mcu_log" 2>&1 &
+setsid nice -n 19 bash tests/mcu.sh >"$mcu_log" 2>&1 &
 mcu_pid=$!
 trap 'kill -- "-$mcu_pid" 2>/dev/null || true; rm -f "$mcu_log"' EXIT
 cargo test --workspace
