@@ -5,7 +5,7 @@
 #      (builds the firmware, and so the no_std core, for
 #      thumbv7em-none-eabihf, and checks the Baxter runs under
 #      qemu-system-arm against the RAM, flash and selection-time budgets),
-#   3. after the workspace tests, while step 2 goes on, identification
+#   3. beside the workspace tests once they are built, identification
 #      over a real SocketCAN vcan0 bus: in a qemu VM with Debian's kernel
 #      where this kernel has no vcan (tests/vm/), directly on the host
 #      where it has.
@@ -43,24 +43,34 @@ step setup
 rustup target list --installed | grep -qx thumbv7em-none-eabihf || rustup target add thumbv7em-none-eabihf
 
 # The firmware's build and its single-threaded qemu runs leave a core idle
-# most of the time: they run beside the workspace tests and then beside
-# the vcan0 identification, their output held back and printed when those
-# are done. At the lowest priority: they take the cores the others leave
-# (their figures count instructions, not seconds).
-step test+mcu+vcan "cargo test --workspace, beside it the identifier on an emulated Cortex-M4F"
-mcu_log=$(mktemp)
-# In a process group of its own, so that a failure or Ctrl-C here also
-# stops its qemu runs (set -e: a failed workspace test ends the script).
+# most of the time: they run beside the workspace tests and the vcan0
+# identification, their output held back and printed when those are done.
+# At the lowest priority: they take the cores the others leave (their
+# figures count instructions, not seconds).
+step test+mcu+vcan "cargo test --workspace; beside it the identifier on an emulated Cortex-M4F, and beside the tests identify over vcan0"
+mcu_log=$(mktemp) vcan_log=$(mktemp) vcan_pid=""
+# Each in a process group of its own, so that a failure or Ctrl-C here
+# also stops its qemu runs (set -e: a failed workspace test ends the
+# script).
 setsid nice -n 19 bash tests/mcu.sh >"$mcu_log" 2>&1 &
 mcu_pid=$!
-trap 'kill -- "-$mcu_pid" 2>/dev/null || true; rm -f "$mcu_log"' EXIT
+trap 'kill -- "-$mcu_pid" 2>/dev/null || true; [ -z "$vcan_pid" ] || kill -- "-$vcan_pid" 2>/dev/null || true; rm -f "$mcu_log" "$vcan_log"' EXIT
+cargo test --workspace --no-run
+# Beside the tests, which leave part of the cores idle while they wait on
+# their loopback buses and wall-clock timeouts.
+setsid tests/vcan-identify.sh --prebuilt --host-if-possible >"$vcan_log" 2>&1 &
+vcan_pid=$!
 cargo test --workspace
+vcan_status=0
+wait "$vcan_pid" || vcan_status=$?
+echo "== identify over vcan0 (tests/vcan-identify.sh)"
+cat "$vcan_log"
+[ "$vcan_status" -eq 0 ] || { echo "run.sh: tests/vcan-identify.sh failed" >&2; exit "$vcan_status"; }
+# On vcan0 too: after the identification there, not beside it.
 if ip link show vcan0 >/dev/null 2>&1; then
     echo "== the in-process vcan0 test (vcan0 exists here)"
     cargo test -p bodyschema-tests --test integration -- --ignored vcan::
 fi
-echo "== identify over vcan0 (tests/mcu.sh goes on beside it)"
-tests/vcan-identify.sh --host-if-possible
 mcu_status=0
 wait "$mcu_pid" || mcu_status=$?
 echo "== the identifier on an emulated Cortex-M4F (tests/mcu.sh)"

@@ -5,7 +5,11 @@
 # (tests/vm/identify-guest.sh) checks the identified model against the
 # simulator's truth and parses the candump log back.
 #
-#   tests/vcan-identify.sh [--host-if-possible] [other run-in-vm.sh options]
+#   tests/vcan-identify.sh [--prebuilt] [--host-if-possible] [other run-in-vm.sh options]
+#
+# --prebuilt: the binaries are built already (`cargo test --workspace
+# --no-run`); cargo is not called, so this can run beside a `cargo test`,
+# which holds the build folder's lock until its tests end.
 #
 # Env: SEED (default 1), SPEED (speed factor, default 1000), PATIENCE (wall
 # seconds of the reply, heartbeat and watchdog timeouts, default 3), CARGO
@@ -14,10 +18,15 @@ set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
 started=$(date +%s%N)
+prebuilt=0
+if [[ ${1:-} == --prebuilt ]]; then
+    prebuilt=1
+    shift
+fi
 # The test profile and the package and target selection of `cargo test
 # --workspace` (so its features too): after the workspace tests only the
 # two binaries are compiled and linked.
-"${CARGO:-cargo}" build --profile test --quiet --workspace --tests --bins
+((prebuilt)) || "${CARGO:-cargo}" build --profile test --quiet --workspace --tests --bins
 built=$(date +%s%N)
 env_file=$(mktemp)
 trap 'rm -f "$env_file"' EXIT
