@@ -56,6 +56,8 @@ setsid nice -n 19 bash tests/mcu.sh >"$mcu_log" 2>&1 &
 mcu_pid=$!
 trap 'kill -- "-$mcu_pid" 2>/dev/null || true; [ -z "$vcan_pid" ] || kill -- "-$vcan_pid" 2>/dev/null || true; rm -f "$mcu_log" "$vcan_log"' EXIT
 cargo test --workspace --no-run
+# And the two binaries the VM runs, as they are, not as test harnesses.
+cargo build --profile test --quiet --workspace --tests --bins
 # Beside the tests, which leave part of the cores idle while they wait on
 # their loopback buses and wall-clock timeouts.
 setsid tests/vcan-identify.sh --prebuilt --host-if-possible >"$vcan_log" 2>&1 &

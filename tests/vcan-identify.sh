@@ -7,9 +7,9 @@
 #
 #   tests/vcan-identify.sh [--prebuilt] [--host-if-possible] [other run-in-vm.sh options]
 #
-# --prebuilt: the binaries are built already (`cargo test --workspace
-# --no-run`); cargo is not called, so this can run beside a `cargo test`,
-# which holds the build folder's lock until its tests end.
+# --prebuilt: the binaries are built already (the `cargo build` below);
+# cargo is not called, so this can run beside a `cargo test`, which holds
+# the build folder's lock until its tests end.
 #
 # Env: SEED (default 1), SPEED (speed factor, default 1000), PATIENCE (wall
 # seconds of the reply, heartbeat and watchdog timeouts, default 3), CARGO
