@@ -1335,15 +1335,9 @@ fn commuting_key(robot: &Robot, model: &Model) -> Model {
         let Some(slots) = key.slots_mut().get_mut(arm.positions()) else {
             continue;
         };
-        let mut start = 0;
-        while start < slots.len() {
-            let run = slots
-                .get(start..)
-                .map_or(0, |rest| rest.iter().take_while(|s| axial(s)).count());
-            if let Some(run) = slots.get_mut(start..start + run) {
-                run.sort_unstable();
-            }
-            start += run.max(1);
+        // Runs of axial slots; every other slot is a run of its own.
+        for run in slots.chunk_by_mut(|a, b| axial(a) && axial(b)) {
+            run.sort_unstable();
         }
     }
     key
