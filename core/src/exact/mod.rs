@@ -925,6 +925,7 @@ impl<T: Scores> Exact<T> {
                     &target,
                     self.params.check_spacing,
                     still.as_ref(),
+                    Needs::All,
                     verdicts,
                 );
                 let (gain, touch, total) = self.information(&sample, verdicts);
@@ -944,6 +945,7 @@ impl<T: Scores> Exact<T> {
                         &target,
                         1.0,
                         still.as_ref(),
+                        Needs::All,
                         ends,
                     );
                     let weight: f32 = sample
@@ -1109,6 +1111,7 @@ impl<T: Scores> Exact<T> {
                     &target,
                     self.params.check_spacing,
                     scratch.still.as_ref(),
+                    Needs::All,
                     verdict,
                 );
                 if verdict.first() != Some(&Verdict::Free) {
@@ -1168,6 +1171,7 @@ impl<T: Scores> Exact<T> {
                             &goal,
                             self.params.check_spacing,
                             scratch.still.as_ref(),
+                            Needs::All,
                             verdicts,
                         );
                         next = next.max(self.information(scratch.sample, verdicts).0);
@@ -1254,6 +1258,7 @@ impl<T: Scores> Exact<T> {
                 &test.target,
                 self.params.check_spacing,
                 still.as_ref(),
+                Needs::for_flag(collided),
                 verdicts,
             );
             for (&index, verdict) in chunk.iter().zip(verdicts.iter()) {
@@ -1367,7 +1372,16 @@ fn focused_goal(
     for _ in 0..FOCUS_DRAWS {
         goal = random_goal(bounds.robot, arm, q0, rng);
         predict_path(
-            bounds, world, arm, slices, &goal, &goal, 1.0, still, verdicts,
+            bounds,
+            world,
+            arm,
+            slices,
+            &goal,
+            &goal,
+            1.0,
+            still,
+            Needs::All,
+            verdicts,
         );
         if verdicts.contains(&Verdict::Touches) && verdicts.contains(&Verdict::Free) {
             break;
@@ -1424,9 +1438,10 @@ struct Bounds<'r> {
 
 /// The verdict of each slice of arm `arm` along the straight path from
 /// `q0` to `target`, checked at points at most `spacing` apart in every
-/// joint (the end point first): `Touches` when the shrunk capsules touch,
-/// `Free` when the grown ones neither touch nor come within `still` (the
-/// reach of the other arms), `Uncertain` otherwise.
+/// joint (the end point first, then coarse to fine): `Touches` when the
+/// shrunk capsules touch, `Free` when the grown ones neither touch nor come
+/// within `still` (the reach of the other arms), `Uncertain` otherwise; with
+/// [`Needs::FreeOrNot`], `Free` or `Uncertain`.
 #[allow(clippy::too_many_arguments)]
 fn predict_path(
     bounds: &Bounds,
@@ -1437,6 +1452,7 @@ fn predict_path(
     target: &JointVector,
     spacing: f32,
     still: Option<&Still>,
+    needs: Needs,
     out: &mut [Verdict],
 ) {
     let largest = q0
@@ -1468,6 +1484,16 @@ fn predict_path(
     }
     let graded = |margin| GradedMargin { margin, half_steps };
     path.sweep(graded(bounds.margin), Near(still), grown);
+    if needs == Needs::FreeOrNot {
+        for (verdict, g) in out.iter_mut().zip(grown.iter()) {
+            *verdict = if *g == Contact::Clear {
+                Verdict::Free
+            } else {
+                Verdict::Uncertain
+            };
+        }
+        return;
+    }
     // Shrunk, the slices that touch grown, and those near a still arm's
     // identified model: touching it counts as touching the world.
     let known = still.filter(|s| s.each.iter().any(|c| c.known));
@@ -1485,6 +1511,29 @@ fn predict_path(
             (Contact::Clear, _) => Verdict::Free,
             _ => Verdict::Uncertain,
         };
+    }
+}
+
+/// Which verdicts a caller of [`predict_path`] needs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Needs {
+    /// `Free`, `Touches` and `Uncertain`.
+    All,
+    /// Only whether a verdict is `Free`: every other one is reported
+    /// `Uncertain`, and the sweep with shrunk capsules that tells `Touches`
+    /// from it is not made. What a contact contradicts.
+    FreeOrNot,
+}
+
+impl Needs {
+    /// What scoring against the contact flag `collided` needs: a contact
+    /// contradicts only `Free`.
+    fn for_flag(collided: bool) -> Self {
+        if collided {
+            Needs::FreeOrNot
+        } else {
+            Needs::All
+        }
     }
 }
 
@@ -1509,6 +1558,22 @@ enum Contact {
     Near,
 }
 
+/// The points `1..=points` of a path, each once: the end point first, then
+/// the middle, the quarters and so on. A verdict is the same in any order,
+/// but a contact inside the path is met after a few points, not after
+/// walking back to it.
+fn coarse_to_fine(points: usize) -> impl Iterator<Item = usize> {
+    let top = points.next_power_of_two();
+    let levels = core::iter::successors(Some(top), |&step| (step > 1).then_some(step / 2));
+    core::iter::once(points).chain(levels.flat_map(move |step| {
+        // The odd multiples of `step`: each point is one power of two
+        // times an odd number, so it comes at exactly one level.
+        (step..=points)
+            .step_by(2 * step)
+            .filter(move |&k| k != points)
+    }))
+}
+
 struct Path<'a, 'w> {
     robot: &'a Robot,
     world: &'a ScreenedWorld<'w>,
@@ -1531,7 +1596,7 @@ impl Path<'_, '_> {
             return;
         };
         let mut stack = ArmStack::with_graded_margin(graded);
-        for k in (1..=self.points).rev() {
+        for k in coarse_to_fine(self.points) {
             // Slices are only ever marked as touching: once none is left to
             // pose, none is at the later points.
             if found

@@ -14,7 +14,8 @@
 //! ([`super::Exact`]).
 
 use super::{
-    DRAWS_SCORED, Exact, MAX_SAMPLE, NEIGHBOURS_SCORED, StillDraw, UNSCORED, Verdict, predict_path,
+    DRAWS_SCORED, Exact, MAX_SAMPLE, NEIGHBOURS_SCORED, Needs, StillDraw, UNSCORED, Verdict,
+    predict_path,
 };
 use super::{DROPPED, MOST_MISMATCHES, Scores, slices::ArmSlices};
 use crate::collision::ScreenedWorld;
@@ -163,6 +164,7 @@ impl<T: Scores> Exact<T> {
                 &test.target,
                 self.params.check_spacing,
                 still.as_ref(),
+                Needs::for_flag(test.collided),
                 verdicts,
             );
             for (&k, verdict) in members.iter().zip(verdicts.iter()) {

@@ -307,6 +307,21 @@ fn the_same_seed_gives_the_same_tests() {
 }
 
 #[test]
+fn a_path_is_checked_at_every_point_once_the_end_first() {
+    for points in 1..=MAX_CHECKS {
+        let order: heapless::Vec<usize, MAX_CHECKS> = coarse_to_fine(points).collect();
+        assert_eq!(order.first(), Some(&points));
+        let mut sorted = order.clone();
+        sorted.sort_unstable();
+        assert!(sorted.iter().copied().eq(1..=points), "{points} points");
+        if points >= 4 {
+            // Then the middle, before any of its neighbours.
+            assert_eq!(order[1], points.next_power_of_two() / 2);
+        }
+    }
+}
+
+#[test]
 fn a_motion_moves_only_one_arm_within_its_limits() {
     let robot = testing::robot(2, 3);
     let q0 = JointVector::zeros(6).unwrap();
