@@ -52,7 +52,11 @@ mcu_log=$(mktemp) vcan_log=$(mktemp) vcan_pid=""
 # Each in a process group of its own, so that a failure or Ctrl-C here
 # also stops its qemu runs (set -e: a failed workspace test ends the
 # script).
-setsid nice -n 19 bash tests/mcu.sh >"$mcu_log" 2>&1 &
+# A new session is a new scheduler autogroup where the kernel has them
+# (CONFIG_SCHED_AUTOGROUP): the CPU is shared between autogroups first, so
+# nice within one would not yield to the tests; the group's own nice does.
+setsid bash -c '{ echo 19 >/proc/self/autogroup; } 2>/dev/null || true
+    exec nice -n 19 bash tests/mcu.sh' >"$mcu_log" 2>&1 &
 mcu_pid=$!
 trap 'kill -- "-$mcu_pid" 2>/dev/null || true; [ -z "$vcan_pid" ] || kill -- "-$vcan_pid" 2>/dev/null || true; rm -f "$mcu_log" "$vcan_log"' EXIT
 cargo test --workspace --no-run
