@@ -326,13 +326,20 @@ pub fn patient(mut problem: Problem) -> Problem {
     problem
 }
 
+/// The wall time after which [`patient_options`] repeat an unanswered tick:
+/// a lost frame costs little (a reply later than that, on a busy machine,
+/// is only a stale reply). At 25 ms (a fourth of the configs' 100 ms reply
+/// timeout, as the driver repeats by default) the Baxter axes run with 1 %
+/// frame loss both ways took 57 s of wall time for 12 s of CPU; at 5 ms,
+/// 18 s.
+pub const PATIENT_RETRY: Duration = Duration::from_millis(5);
+
 /// [`options`] for a [`patient`] problem: an unanswered tick is repeated
-/// as soon as with the configs' 100 ms reply timeout (every 25 ms), so a
-/// lost frame costs no more than there.
+/// every [`PATIENT_RETRY`].
 pub fn patient_options() -> IdentifyOptions {
     IdentifyOptions {
         overrides: bodyschema_host::robot::BusOverrides {
-            retry_interval: Some(robot_seconds(Duration::from_millis(25))),
+            retry_interval: Some(robot_seconds(PATIENT_RETRY)),
             ..Default::default()
         },
         ..options()

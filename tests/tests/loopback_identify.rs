@@ -9,9 +9,9 @@ use bodyschema_core::space::ModelSpace;
 use bodyschema_host::config::Problem;
 use bodyschema_host::robot::{DriverConfig, IdentifyReport};
 use bodyschema_tests::{
-    PATIENCE, patient, patient_options, problem, run_loopback, seeded_truth, sim_options,
+    PATIENCE, PATIENT_RETRY, patient, patient_options, problem, run_loopback, seeded_truth,
+    sim_options,
 };
-use std::time::Duration;
 
 #[allow(clippy::panic, reason = "a test helper: a panic fails its test")]
 fn identify_seeded(problem: &Problem, seed: u64) -> (Model, IdentifyReport) {
@@ -42,13 +42,13 @@ fn identify_seeded(problem: &Problem, seed: u64) -> (Model, IdentifyReport) {
 
 /// What `patient` sets is what the driver and the simulator run with.
 #[test]
-fn patient_runs_wait_patience_and_repeat_every_25_ms() {
+fn patient_runs_wait_patience_and_repeat_every_patient_retry() {
     let problem = patient(problem("baxter-order.toml"));
     let options = patient_options();
     let config = DriverConfig::new(&problem, options.speed, &options.overrides).unwrap();
     assert_eq!(config.reply_timeout, PATIENCE);
     assert_eq!(config.heartbeat_timeout, PATIENCE);
-    assert_eq!(config.retry_interval, Duration::from_millis(25));
+    assert_eq!(config.retry_interval, PATIENT_RETRY);
 }
 
 #[test]
