@@ -45,18 +45,16 @@ rustup target list --installed | grep -qx thumbv7em-none-eabihf || rustup target
 # The firmware's build and its single-threaded qemu runs leave a core idle
 # most of the time: they run beside the workspace tests and the vcan0
 # identification, their output held back and printed when those are done.
-# At the lowest priority: they take the cores the others leave (their
-# figures count instructions, not seconds).
+# At the same priority: the whole Baxter order run is a single thread of
+# about 160 s that starts after the firmware's build, so the firmware must
+# not wait for the tests' build (at nice 19 in a scheduler autogroup of its
+# own, it did, and the command took 507 s instead of 503 s).
 step test+mcu+vcan "cargo test --workspace; beside it the identifier on an emulated Cortex-M4F, and beside the tests identify over vcan0"
 mcu_log=$(mktemp) vcan_log=$(mktemp) vcan_pid=""
 # Each in a process group of its own, so that a failure or Ctrl-C here
 # also stops its qemu runs (set -e: a failed workspace test ends the
 # script).
-# A new session is a new scheduler autogroup where the kernel has them
-# (CONFIG_SCHED_AUTOGROUP): the CPU is shared between autogroups first, so
-# nice within one would not yield to the tests; the group's own nice does.
-setsid bash -c '{ echo 19 >/proc/self/autogroup; } 2>/dev/null || true
-    exec nice -n 19 bash tests/mcu.sh' >"$mcu_log" 2>&1 &
+setsid bash tests/mcu.sh >"$mcu_log" 2>&1 &
 mcu_pid=$!
 trap 'kill -- "-$mcu_pid" 2>/dev/null || true; [ -z "$vcan_pid" ] || kill -- "-$vcan_pid" 2>/dev/null || true; rm -f "$mcu_log" "$vcan_log"' EXIT
 cargo test --workspace --no-run
