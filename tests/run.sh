@@ -48,7 +48,7 @@ rustup target list --installed | grep -qx thumbv7em-none-eabihf || rustup target
 # At the same priority: the whole Baxter order run is a single thread of
 # about 160 s that starts after the firmware's build, so the firmware must
 # not wait for the tests' build (at nice 19 in a scheduler autogroup of its
-# own, it did, and the command took 507 s instead of 503 s).
+# own it did: its order run started 348 s in, and the command took 507 s).
 step test+mcu+vcan "cargo test --workspace; beside it the identifier on an emulated Cortex-M4F, and beside the tests identify over vcan0"
 mcu_log=$(mktemp) vcan_log=$(mktemp) vcan_pid=""
 # Each in a process group of its own, so that a failure or Ctrl-C here
