@@ -37,7 +37,7 @@
 //! between them (each joint's error: its accuracy and half its step
 //! between checked points), never more than the arm's contact margin: half
 //! its reach times the larger of the encoders' combined accuracy and half
-//! the check spacing (1.7 cm on Baxter). A link pair that stays within the
+//! the check spacing (2.2 cm on Baxter). A link pair that stays within the
 //! whole margin of each other would leave its candidates uncertain for
 //! every motion. Each motion's gain is discounted by the share of
 //! candidates it leaves within a margin of something at its end, from
