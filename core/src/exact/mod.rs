@@ -1484,27 +1484,19 @@ fn predict_path(
     }
     let graded = |margin| GradedMargin { margin, half_steps };
     path.sweep(graded(bounds.margin), Near(still), grown);
-    if needs == Needs::FreeOrNot {
-        for (verdict, g) in out.iter_mut().zip(grown.iter()) {
-            *verdict = if *g == Contact::Clear {
-                Verdict::Free
-            } else {
-                Verdict::Uncertain
-            };
-        }
-        return;
-    }
     // Shrunk, the slices that touch grown, and those near a still arm's
     // identified model: touching it counts as touching the world.
-    let known = still.filter(|s| s.each.iter().any(|c| c.known));
     let mut shrunk = [Contact::Skip; MAX_SAMPLE];
     let shrunk = shrunk.get_mut(..slices.len()).unwrap_or_default();
-    for (s, g) in shrunk.iter_mut().zip(grown.iter()) {
-        if *g == Contact::Touches || (*g == Contact::Near && known.is_some()) {
-            *s = Contact::Clear;
+    if needs == Needs::All {
+        let known = still.filter(|s| s.each.iter().any(|c| c.known));
+        for (s, g) in shrunk.iter_mut().zip(grown.iter()) {
+            if *g == Contact::Touches || (*g == Contact::Near && known.is_some()) {
+                *s = Contact::Clear;
+            }
         }
+        path.sweep(graded(-bounds.margin), Known(known), shrunk);
     }
-    path.sweep(graded(-bounds.margin), Known(known), shrunk);
     for ((verdict, g), s) in out.iter_mut().zip(grown.iter()).zip(shrunk.iter()) {
         *verdict = match (g, s) {
             (_, Contact::Touches) => Verdict::Touches,
@@ -1519,9 +1511,9 @@ fn predict_path(
 enum Needs {
     /// `Free`, `Touches` and `Uncertain`.
     All,
-    /// Only whether a verdict is `Free`: every other one is reported
-    /// `Uncertain`, and the sweep with shrunk capsules that tells `Touches`
-    /// from it is not made. What a contact contradicts.
+    /// Only whether a verdict is `Free` (what a contact contradicts): the
+    /// sweep with shrunk capsules, which tells `Touches` from `Uncertain`,
+    /// is not made, and every verdict but `Free` is `Uncertain`.
     FreeOrNot,
 }
 
