@@ -4,16 +4,39 @@
 //! runs here share it).
 
 use bodyschema_host::log::parse_log;
-use bodyschema_tests::{problem, seeded_truth};
+use bodyschema_tests::{PATIENCE, SPEED, problem, seeded_truth};
 use clap::Parser;
 
-/// Runs `bodyschema identify --loopback --config CONFIG --speed 1000`
-/// with `extra` flags, its JSON record into `json`; the record.
+/// Runs `bodyschema identify --loopback --speed 1000` with `extra` flags
+/// on a copy of `config` (next to `json`) whose `[bus]` timeouts and
+/// watchdog are [`PATIENCE`] of wall time: at the default 100 ms, a thread
+/// descheduled that long on a busy machine ends the run with "no reply".
+/// Its JSON record into `json`; the record.
 #[allow(clippy::unwrap_used, reason = "a test helper: a panic fails its test")]
-fn identify_loopback(config: &str, json: &std::path::Path, extra: &[&str]) -> serde_json::Value {
-    let base = ["bodyschema", "identify", "--loopback", "--config", config];
+fn identify_loopback(
+    config: &std::path::Path,
+    json: &std::path::Path,
+    extra: &[&str],
+) -> serde_json::Value {
+    let robot_dir = config.parent().unwrap().display().to_string();
+    let patience = PATIENCE.as_secs_f64() * SPEED;
+    let patient = std::fs::read_to_string(config)
+        .unwrap()
+        .replace("robot = \"", &format!("robot = \"{robot_dir}/"))
+        + &format!(
+            "\n[bus]\nreply_timeout = {patience}\nheartbeat_timeout = {patience}\nwatchdog = {patience}\n"
+        );
+    let copy = json.with_file_name("patient.toml");
+    std::fs::write(&copy, patient).unwrap();
+    let base = ["bodyschema", "identify", "--loopback", "--config"];
     let tail = ["--speed", "1000", "--json", json.to_str().unwrap()];
-    let args: Vec<&str> = base.iter().chain(extra).chain(&tail).copied().collect();
+    let args: Vec<&str> = base
+        .iter()
+        .copied()
+        .chain([copy.to_str().unwrap()])
+        .chain(extra.iter().copied())
+        .chain(tail)
+        .collect();
     bodyschema::Cli::try_parse_from(args)
         .unwrap()
         .run()
@@ -28,7 +51,7 @@ fn identify_loopback_finds_the_simulated_truth_and_says_so() {
     let (json, log) = (dir.join("run.json"), dir.join("run.log"));
     let config = format!("{}/../configs/arm4-order.toml", env!("CARGO_MANIFEST_DIR"));
     let record = identify_loopback(
-        &config,
+        config.as_ref(),
         &json,
         &["--seed", "1", "--log", log.to_str().unwrap()],
     );
@@ -111,7 +134,7 @@ fn identify_loopback_says_when_the_models_left_are_commuting_twins() {
         + "\n[exact]\npatience = 5\n";
     std::fs::write(dir.join("twins-order.toml"), order).unwrap();
     let (config, json) = (dir.join("twins-order.toml"), dir.join("run.json"));
-    let record = identify_loopback(config.to_str().unwrap(), &json, &["--truth", "0y 1z 2z"]);
+    let record = identify_loopback(&config, &json, &["--truth", "0y 1z 2z"]);
     std::fs::remove_dir_all(&dir).unwrap();
     assert_eq!(record["stop_reason"], "Indistinguishable", "{record}");
     let tied = record["tied"].as_array().unwrap().iter();

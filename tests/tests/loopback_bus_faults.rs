@@ -41,6 +41,25 @@ fn run(
     run_with(problem, truth, sim, (host_faults, sim_faults), options())
 }
 
+/// [`run`] for a [`patient`] problem, with [`patient_options`]: for the
+/// tests whose subject is not a timeout. At the config's 100 ms, a thread
+/// descheduled that long on a busy machine ends the run with "no reply".
+fn patient_run(
+    problem: &Problem,
+    truth: Model,
+    sim: &SimOptions,
+    host_faults: Faults,
+    sim_faults: Faults,
+) -> FaultyRun {
+    run_with(
+        problem,
+        truth,
+        sim,
+        (host_faults, sim_faults),
+        patient_options(),
+    )
+}
+
 /// The same with `options` for the host.
 fn run_with(
     problem: &Problem,
@@ -161,9 +180,9 @@ fn baxter_axes_with_one_percent_loss_both_ways_ends_on_the_truth() {
 /// bus.
 #[test]
 fn duplicated_and_reordered_frames_change_nothing() {
-    let problem = problem("arm4-order.toml");
+    let problem = patient(problem("arm4-order.toml"));
     let truth = seeded_truth(&problem, 1);
-    let clean = run(
+    let clean = patient_run(
         &problem,
         truth,
         &sim_options(1),
@@ -198,7 +217,7 @@ fn duplicated_and_reordered_frames_change_nothing() {
             },
         ),
     ] {
-        let noisy = run(&problem, truth, &sim_options(1), host.clone(), sim.clone());
+        let noisy = patient_run(&problem, truth, &sim_options(1), host.clone(), sim.clone());
         let report = noisy.result.unwrap_or_else(|e| panic!("{host:?}: {e}"));
         println!(
             "{:?}: injected {:?}, stale replies {}, simulator repeats {}",
@@ -289,13 +308,13 @@ fn modules_whose_every_frame_is_late_stop_the_run() {
 /// with the emergency stop.
 #[test]
 fn a_module_that_restarts_stops_the_run() {
-    let problem = problem("arm4-order.toml");
+    let problem = patient(problem("arm4-order.toml"));
     let truth = seeded_truth(&problem, 1);
     let sim = SimOptions {
         reboot_after: Some((3, 300)),
         ..sim_options(1)
     };
-    let run = run(&problem, truth, &sim, Faults::default(), Faults::default());
+    let run = patient_run(&problem, truth, &sim, Faults::default(), Faults::default());
     let error = run.result.expect_err("identified across a module restart");
     let message = error.to_string();
     println!("{message}");
@@ -359,13 +378,13 @@ fn a_bus_off_host_controller_is_reported_and_the_watchdogs_hold() {
 /// all and stops them.
 #[test]
 fn bus_off_modules_stop_the_run() {
-    let problem = problem("arm4-order.toml");
+    let problem = patient(problem("arm4-order.toml"));
     let truth = seeded_truth(&problem, 1);
     let off = Faults {
         bus_off_after: Some(3000),
         ..Faults::default()
     };
-    let run = run(&problem, truth, &sim_options(1), Faults::default(), off);
+    let run = patient_run(&problem, truth, &sim_options(1), Faults::default(), off);
     let message = run
         .result
         .expect_err("identified with silent modules")

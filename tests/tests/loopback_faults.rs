@@ -5,17 +5,26 @@
 use bodyschema_core::kinematics::JointVector;
 use bodyschema_core::wire::{self, Faults, Message, NodeId, NodeState, Setpoint, Target};
 use bodyschema_host::bus::Frame;
+use bodyschema_host::config::Problem;
 use bodyschema_host::log::{CandumpWriter, parse_log};
 use bodyschema_host::robot::{
     BusOverrides, DriverConfig, DriverError, FrameLog, IdentifyOptions, Session, identify,
 };
 use bodyschema_sim::SimReport;
 use bodyschema_tests::{
-    Rig, SharedBuffer, options, problem, run_loopback, seeded_truth, sim_options, speed,
+    PATIENCE, Rig, SharedBuffer, options, patient, patient_options, problem, run_loopback,
+    seeded_truth, sim_options, speed,
 };
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
+
+/// arm4 with [`patient`] timeouts, for the tests whose subject is not a
+/// timeout: at the config's 100 ms, a thread descheduled that long on a
+/// busy machine ended such a run with "no reply".
+fn patient_arm4() -> Problem {
+    patient(problem("arm4-order.toml"))
+}
 
 fn assert_every_module_stopped(sim: &SimReport) {
     for node in &sim.nodes {
@@ -35,12 +44,12 @@ fn assert_every_module_stopped(sim: &SimReport) {
 
 #[test]
 fn a_module_that_falls_silent_halts_every_module() {
-    let problem = problem("arm4-order.toml");
+    let problem = patient_arm4();
     let truth = seeded_truth(&problem, 1);
     let mut sim = sim_options(1);
     // Node 3 (left_e0) answers 300 setpoints, then sends nothing at all.
     sim.mute_after = Some((3, 300));
-    let run = run_loopback(&problem, truth, &sim, options());
+    let run = run_loopback(&problem, truth, &sim, patient_options());
     let error = run.result.expect_err("identify succeeded without node 3");
     let message = error.to_string();
     println!("{message}");
@@ -62,17 +71,17 @@ fn a_module_that_falls_silent_halts_every_module() {
 
 #[test]
 fn garbage_frames_are_counted_and_ignored() {
-    let problem = problem("arm4-order.toml");
+    let problem = patient_arm4();
     let seed = 1;
     let truth = seeded_truth(&problem, seed);
-    let clean = run_loopback(&problem, truth, &sim_options(seed), options())
+    let clean = run_loopback(&problem, truth, &sim_options(seed), patient_options())
         .result
         .expect("clean run");
 
     let rig = Rig::new(&problem, truth, &sim_options(seed));
     let known: Vec<NodeId> = (1..=4).filter_map(NodeId::new).collect();
     let garbage = rig.garbage(2000, known, 7);
-    let noisy = identify(&problem, rig.host(), options());
+    let noisy = identify(&problem, rig.host(), patient_options());
     let sim = rig.stop().expect("simulator");
     let sent = garbage.join();
     let noisy = noisy.unwrap_or_else(|e| panic!("identify with garbage: {e}"));
@@ -102,7 +111,7 @@ fn garbage_frames_are_counted_and_ignored() {
 
 #[test]
 fn ctrl_c_sends_the_emergency_stop_to_every_module() {
-    let problem = problem("arm4-order.toml");
+    let problem = patient_arm4();
     let truth = seeded_truth(&problem, 1);
     let interrupt = Arc::new(AtomicBool::new(false));
     let flag = Arc::clone(&interrupt);
@@ -113,7 +122,7 @@ fn ctrl_c_sends_the_emergency_stop_to_every_module() {
                 flag.store(true, Ordering::Relaxed);
             }
         })),
-        ..options()
+        ..patient_options()
     };
     let run = run_loopback(&problem, truth, &sim_options(1), options);
     let error = run.result.expect_err("identify ignored the interrupt");
@@ -128,7 +137,7 @@ fn ctrl_c_sends_the_emergency_stop_to_every_module() {
 
 #[test]
 fn setpoints_never_exceed_the_joint_limits() {
-    let problem = problem("arm4-order.toml");
+    let problem = patient_arm4();
     let robot = &problem.setup.robot;
     let truth = seeded_truth(&problem, 1);
     let rig = Rig::new(&problem, truth, &sim_options(1));
@@ -195,16 +204,16 @@ fn setpoints_never_exceed_the_joint_limits() {
 
 #[test]
 fn missing_modules_are_named() {
-    let problem = problem("arm4-order.toml");
+    let problem = patient_arm4();
     let truth = seeded_truth(&problem, 1);
     let mut sim = sim_options(1);
     sim.mute_after = Some((2, 0));
     let options = IdentifyOptions {
         overrides: BusOverrides {
-            discovery_timeout: Some(0.5),
-            ..BusOverrides::default()
+            discovery_timeout: Some(PATIENCE.as_secs_f64()),
+            ..patient_options().overrides
         },
-        ..options()
+        ..patient_options()
     };
     let run = run_loopback(&problem, truth, &sim, options);
     let message = run
@@ -221,11 +230,11 @@ fn missing_modules_are_named() {
 
 #[test]
 fn unexpected_modules_are_named() {
-    let problem = problem("arm4-order.toml");
+    let problem = patient_arm4();
     let truth = seeded_truth(&problem, 1);
     let rig = Rig::new(&problem, truth, &sim_options(1));
     let stranger = rig.stranger(50);
-    let result = identify(&problem, rig.host(), options());
+    let result = identify(&problem, rig.host(), patient_options());
     rig.stop();
     assert!(stranger.join() > 0);
     let message = result.expect_err("accepted an unknown node").to_string();
@@ -262,13 +271,13 @@ fn no_modules_at_all() {
 
 #[test]
 fn the_frame_log_holds_every_frame_and_parses_back() {
-    let problem = problem("arm4-order.toml");
+    let problem = patient_arm4();
     let truth = seeded_truth(&problem, 1);
     let buffer = SharedBuffer::default();
     let log: FrameLog = CandumpWriter::new(Box::new(buffer.clone()), "loopback");
     let options = IdentifyOptions {
         log: Some(log),
-        ..options()
+        ..patient_options()
     };
     let run = run_loopback(&problem, truth, &sim_options(1), options);
     let report = run.result.unwrap();
