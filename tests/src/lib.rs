@@ -4,10 +4,12 @@
 //! sniffer that records every frame, a garbage injector).
 //!
 //! These are test helpers: a failure panics, which fails the test.
-//! [`mcu_problems`] writes the firmware's problems from the configs.
+//! [`mcu_problems`] writes the firmware's problems from the configs;
+//! [`random_robots`] writes seeded random robots and their problems.
 #![allow(clippy::panic, clippy::unwrap_used, clippy::expect_used)]
 
 pub mod mcu_problems;
+pub mod random_robots;
 
 use bodyschema_core::kinematics::Model;
 use bodyschema_core::wire::{Message, NodeId};

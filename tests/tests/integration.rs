@@ -7,6 +7,7 @@ mod loopback_bus_faults;
 mod loopback_faults;
 mod loopback_identify;
 mod mcu_problems;
+mod random_robots;
 mod shipped_robots;
 mod socketcan_errors;
 mod statistical;

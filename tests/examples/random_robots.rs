@@ -1,0 +1,45 @@
+//! Writes the seeded random robots of `bodyschema_tests::random_robots` and
+//! their order and axes problems into a directory, for `bodyschema check`
+//! and `bodyschema simulate`:
+//!
+//! ```text
+//! cargo run -p bodyschema-tests --example random_robots -- DIR FIRST LAST
+//! ```
+//!
+//! writes `random-SEED.toml`, `random-SEED-order.toml` and
+//! `random-SEED-axes.toml` for every seed from FIRST to LAST, and prints one
+//! line per robot: its name, modules per arm, and the sizes of its two
+//! model spaces.
+
+use bodyschema_tests::random_robots::random_robot;
+
+fn main() -> Result<(), String> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let [dir, first, last] = args.as_slice() else {
+        return Err("usage: random_robots DIR FIRST LAST".into());
+    };
+    let seed = |s: &str| {
+        s.parse::<u64>()
+            .map_err(|e| format!("seed `{s}`: {e} (expected a whole number)"))
+    };
+    let dir = std::path::Path::new(dir);
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    for s in seed(first)?..=seed(last)? {
+        let robot = random_robot(s);
+        robot
+            .write(dir)
+            .map_err(|e| format!("{}: {e}", dir.display()))?;
+        let orders: u64 = robot
+            .modules_per_arm
+            .iter()
+            .map(|&n| (1..=n as u64).product::<u64>())
+            .product();
+        let modules: usize = robot.modules_per_arm.iter().sum();
+        let axes = 3u64.pow((modules - robot.modules_per_arm.len()) as u32);
+        println!(
+            "{} {:?}: {orders} orders, {axes} axes",
+            robot.name, robot.modules_per_arm
+        );
+    }
+    Ok(())
+}
