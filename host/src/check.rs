@@ -464,7 +464,9 @@ mod tests {
             .replace("space = \"order\"", &format!("space = \"{space}\""));
         let path = dir.join("problem.toml");
         std::fs::write(&path, problem).unwrap();
-        Problem::load(path.to_str().unwrap()).unwrap()
+        let loaded = Problem::load(path.to_str().unwrap()).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        loaded
     }
 
     #[test]

@@ -45,6 +45,8 @@ mod tests {
     #[test]
     fn writable_places_pass_and_leave_nothing_behind() {
         let dir = std::env::temp_dir().join(format!("bodyschema-output-{}", std::process::id()));
+        // The folder of an earlier process with this id, if one is left.
+        let _ = std::fs::remove_dir_all(&dir);
         let file = dir.join("new.json");
         check_dir("--out", &dir).unwrap();
         check_file("--json", &file).unwrap();
@@ -57,6 +59,7 @@ mod tests {
             "kept",
             "not truncated"
         );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
@@ -75,5 +78,6 @@ mod tests {
         std::fs::write(&file, "").unwrap();
         let message = check_dir("--out", &file.join("table2")).unwrap_err();
         assert!(message.starts_with("--out "), "{message}");
+        std::fs::remove_file(&file).unwrap();
     }
 }

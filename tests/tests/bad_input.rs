@@ -54,6 +54,7 @@ fn outputs_that_cannot_be_written_are_refused_before_any_trial() {
     std::fs::write(&file, "").unwrap();
     let out = file.join("table2");
     let message = refused(&["experiment", "table2", "--out", out.to_str().unwrap()]);
+    std::fs::remove_file(&file).unwrap();
     assert!(message.starts_with("--out "), "{message}");
     assert!(message.contains("cannot write there"), "{message}");
 }

@@ -1,17 +1,38 @@
 use super::*;
 use bodyschema_core::identify::StopRule;
 use bodyschema_core::kinematics::JointReading;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+/// A problem file written by [`write`]: its path. Its folder is removed
+/// when it is dropped.
+struct Written {
+    dir: PathBuf,
+    path: PathBuf,
+}
+
+impl std::ops::Deref for Written {
+    type Target = Path;
+
+    fn deref(&self) -> &Path {
+        &self.path
+    }
+}
+
+impl Drop for Written {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
+}
 
 /// Writes `problem` (and `robot`, as robot.toml) into a fresh folder.
-fn write(name: &str, problem: &str, robot: Option<&str>) -> PathBuf {
+fn write(name: &str, problem: &str, robot: Option<&str>) -> Written {
     let dir = std::env::temp_dir().join(format!("bodyschema-config-{name}-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let robot = robot.map_or_else(|| embedded("arm4.toml").to_string(), str::to_string);
     std::fs::write(dir.join("robot.toml"), robot).unwrap();
     let path = dir.join("problem.toml");
     std::fs::write(&path, problem).unwrap();
-    path
+    Written { dir, path }
 }
 
 fn embedded(name: &str) -> &'static str {
@@ -450,7 +471,7 @@ fn an_unknown_embedded_name_lists_the_shipped_ones() {
 
 #[test]
 fn every_problem_file_in_configs_loads() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs");
     let mut loaded = 0;
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
