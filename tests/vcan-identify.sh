@@ -12,7 +12,7 @@
 # the build folder's lock until its tests end.
 #
 # Env: SEED (default 1), SPEED (speed factor, default 1000), PATIENCE (wall
-# seconds of the reply, heartbeat and watchdog timeouts, default 3), CARGO
+# seconds of the reply, heartbeat and watchdog timeouts, default 10), CARGO
 # (cargo).
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -34,7 +34,7 @@ trap 'rm -f "$env_file"' EXIT
 {
     echo "SEED=${SEED:-1}"
     echo "SPEED=${SPEED:-1000}"
-    echo "PATIENCE=${PATIENCE:-3}"
+    echo "PATIENCE=${PATIENCE:-10}"
     cat tests/vm/identify-guest.sh
 } >"$env_file"
 rc=0

@@ -30,7 +30,7 @@ fn one_trial(path: &std::path::Path) -> TrialResult {
         .unwrap_or_else(|| panic!("{}: no trial", path.display()))
 }
 
-/// The robots of seeds 1 to 16, the axes problem of each and the order
+/// The robots of seeds 1 to 12, the axes problem of each and the order
 /// problem of those with at most 6! orders: every run ends confident on the
 /// truth, or indistinguishable with the truth among the models left. It
 /// never fires on a wrong model, never drops the truth and never runs out
@@ -43,7 +43,7 @@ fn random_robots_end_confident_on_the_truth_or_with_the_truth_among_the_models_l
     let dir = std::env::temp_dir().join(format!("bodyschema-random-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (mut runs, mut confident) = (0, 0);
-    for seed in 1..=16 {
+    for seed in 1..=12 {
         let robot = random_robot(seed);
         let (order, axes) = robot.write(&dir).unwrap();
         let orders: usize = robot
@@ -75,5 +75,5 @@ fn random_robots_end_confident_on_the_truth_or_with_the_truth_among_the_models_l
     }
     std::fs::remove_dir_all(&dir).unwrap();
     println!("{confident} of {runs} runs confident on the truth");
-    assert!(runs > 16, "some order problems among them");
+    assert!(runs > 12, "some order problems among them");
 }

@@ -5,15 +5,17 @@
 # format). Runs in the VM under busybox sh, or on a host with vcan0.
 #
 # Timeouts: the host's reply and heartbeat-loss timeouts and the modules'
-# watchdog are PATIENCE seconds of wall time (default 3), not the config's
+# watchdog are PATIENCE seconds of wall time (default 10), not the config's
 # 100 ms: the emulated guest of a busy machine leaves a process unscheduled
-# for longer than that. A setpoint still unanswered after its repeats, or a
-# module silent for PATIENCE, still fails the run.
+# for longer than that. At 3 s, a module's watchdog tripped once in the
+# guest beside the workspace tests and the firmware's qemu run. A setpoint
+# still unanswered after its repeats, or a module silent for PATIENCE,
+# still fails the run.
 set -eu
 config=configs/arm4-order.toml
 seed=${SEED:-1}
 speed=${SPEED:-1000}
-patience=${PATIENCE:-3}
+patience=${PATIENCE:-10}
 # The flags take robot seconds, as the config does: wall seconds x speed.
 patient=$((patience * speed))
 iface=vcan0
