@@ -11,8 +11,9 @@
 # cargo is not called, so this can run beside a `cargo test`, which holds
 # the build folder's lock until its tests end.
 #
-# Env: SEED (default 1), SPEED (speed factor, default 1000), PATIENCE (wall
-# seconds of the reply, heartbeat and watchdog timeouts, default 10), CARGO
+# Env: SEED (default 1), SPEED (speed factor, default 100), PATIENCE (wall
+# seconds of the reply, heartbeat and watchdog timeouts, default 10; at most
+# 3600 / SPEED, the timeouts' bound in robot seconds), CARGO
 # (cargo).
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -33,7 +34,7 @@ trap 'rm -f "$env_file"' EXIT
 # The guest script reads SEED/SPEED/PATIENCE; pass them through a prefix.
 {
     echo "SEED=${SEED:-1}"
-    echo "SPEED=${SPEED:-1000}"
+    echo "SPEED=${SPEED:-100}"
     echo "PATIENCE=${PATIENCE:-10}"
     cat tests/vm/identify-guest.sh
 } >"$env_file"

@@ -14,7 +14,7 @@
 set -eu
 config=configs/arm4-order.toml
 seed=${SEED:-1}
-speed=${SPEED:-1000}
+speed=${SPEED:-100}
 patience=${PATIENCE:-10}
 # The flags take robot seconds, as the config does: wall seconds x speed.
 patient=$((patience * speed))
