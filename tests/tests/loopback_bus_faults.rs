@@ -31,6 +31,10 @@ struct FaultyRun {
     injected: bodyschema_host::bus::Injected,
 }
 
+/// A run with the host's default options, for the tests of timeouts. The
+/// others call [`run_with`] on a [`patient`] problem with
+/// [`patient_options`]: at the config's 100 ms, a thread descheduled that
+/// long on a busy machine ends the run with "no reply".
 fn run(
     problem: &Problem,
     truth: Model,
@@ -39,25 +43,6 @@ fn run(
     sim_faults: Faults,
 ) -> FaultyRun {
     run_with(problem, truth, sim, (host_faults, sim_faults), options())
-}
-
-/// [`run`] for a [`patient`] problem, with [`patient_options`]: for the
-/// tests whose subject is not a timeout. At the config's 100 ms, a thread
-/// descheduled that long on a busy machine ends the run with "no reply".
-fn patient_run(
-    problem: &Problem,
-    truth: Model,
-    sim: &SimOptions,
-    host_faults: Faults,
-    sim_faults: Faults,
-) -> FaultyRun {
-    run_with(
-        problem,
-        truth,
-        sim,
-        (host_faults, sim_faults),
-        patient_options(),
-    )
 }
 
 /// The same with `options` for the host.
@@ -182,12 +167,12 @@ fn baxter_axes_with_one_percent_loss_both_ways_ends_on_the_truth() {
 fn duplicated_and_reordered_frames_change_nothing() {
     let problem = patient(problem("arm4-order.toml"));
     let truth = seeded_truth(&problem, 1);
-    let clean = patient_run(
+    let clean = run_with(
         &problem,
         truth,
         &sim_options(1),
-        Faults::default(),
-        Faults::default(),
+        (Faults::default(), Faults::default()),
+        patient_options(),
     )
     .result
     .unwrap();
@@ -217,7 +202,13 @@ fn duplicated_and_reordered_frames_change_nothing() {
             },
         ),
     ] {
-        let noisy = patient_run(&problem, truth, &sim_options(1), host.clone(), sim.clone());
+        let noisy = run_with(
+            &problem,
+            truth,
+            &sim_options(1),
+            (host.clone(), sim.clone()),
+            patient_options(),
+        );
         let report = noisy.result.unwrap_or_else(|e| panic!("{host:?}: {e}"));
         println!(
             "{:?}: injected {:?}, stale replies {}, simulator repeats {}",
@@ -314,7 +305,13 @@ fn a_module_that_restarts_stops_the_run() {
         reboot_after: Some((3, 300)),
         ..sim_options(1)
     };
-    let run = patient_run(&problem, truth, &sim, Faults::default(), Faults::default());
+    let run = run_with(
+        &problem,
+        truth,
+        &sim,
+        (Faults::default(), Faults::default()),
+        patient_options(),
+    );
     let error = run.result.expect_err("identified across a module restart");
     let message = error.to_string();
     println!("{message}");
@@ -384,7 +381,13 @@ fn bus_off_modules_stop_the_run() {
         bus_off_after: Some(3000),
         ..Faults::default()
     };
-    let run = patient_run(&problem, truth, &sim_options(1), Faults::default(), off);
+    let run = run_with(
+        &problem,
+        truth,
+        &sim_options(1),
+        (Faults::default(), off),
+        patient_options(),
+    );
     let message = run
         .result
         .expect_err("identified with silent modules")
