@@ -29,16 +29,12 @@ fn main() -> Result<(), String> {
         robot
             .write(dir)
             .map_err(|e| format!("{}: {e}", dir.display()))?;
-        let orders: u64 = robot
-            .modules_per_arm
-            .iter()
-            .map(|&n| (1..=n as u64).product::<u64>())
-            .product();
-        let modules: usize = robot.modules_per_arm.iter().sum();
-        let axes = 3u64.pow((modules - robot.modules_per_arm.len()) as u32);
         println!(
-            "{} {:?}: {orders} orders, {axes} axes",
-            robot.name, robot.modules_per_arm
+            "{} {:?}: {} orders, {} axes",
+            robot.name,
+            robot.modules_per_arm,
+            robot.order_models(),
+            robot.axes_models()
         );
     }
     Ok(())

@@ -316,6 +316,15 @@ fn robot_seconds(wall: Duration) -> f64 {
     wall.as_secs_f64() * SPEED
 }
 
+/// The `[bus]` section of a config file that sets what [`patient`] sets,
+/// for the tests that run a command on a file.
+pub fn patient_bus_section() -> String {
+    let patience = robot_seconds(PATIENCE);
+    format!(
+        "[bus]\nreply_timeout = {patience}\nheartbeat_timeout = {patience}\nwatchdog = {patience}\n"
+    )
+}
+
 /// `problem` with the reply timeout, the heartbeat timeout and the
 /// watchdog at [`PATIENCE`] (wall-clock time, at the test speed), for the
 /// host and the simulator alike. A reply that never comes still fails the

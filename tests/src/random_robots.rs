@@ -160,11 +160,6 @@ pub fn random_robot(seed: u64) -> RandomRobot {
         );
         placed += 1;
     }
-    let orders: u64 = modules_per_arm
-        .iter()
-        .map(|&n| (1..=n as u64).product::<u64>())
-        .product();
-    let axes = 3u64.pow((total - arms) as u32);
     let known: Vec<String> = modules_per_arm
         .iter()
         .scan(0, |first, &n| {
@@ -187,10 +182,10 @@ pub fn random_robot(seed: u64) -> RandomRobot {
         )
     };
     RandomRobot {
-        order: problem("order", orders, ""),
+        order: problem("order", orders(&modules_per_arm), ""),
         axes: problem(
             "axes",
-            axes,
+            axes(&modules_per_arm),
             &format!("known_axes = [{}]\n", known.join(", ")),
         ),
         name,
@@ -199,7 +194,31 @@ pub fn random_robot(seed: u64) -> RandomRobot {
     }
 }
 
+/// M of the order problem: the orders of each arm's modules.
+fn orders(modules_per_arm: &[usize]) -> u64 {
+    modules_per_arm
+        .iter()
+        .map(|&n| (1..=n as u64).product::<u64>())
+        .product()
+}
+
+/// M of the axes problem: three axes for each module but each arm's first.
+fn axes(modules_per_arm: &[usize]) -> u64 {
+    let unknown: usize = modules_per_arm.iter().map(|n| n.saturating_sub(1)).sum();
+    3u64.pow(unknown as u32)
+}
+
 impl RandomRobot {
+    /// M of the order problem.
+    pub fn order_models(&self) -> u64 {
+        orders(&self.modules_per_arm)
+    }
+
+    /// M of the axes problem.
+    pub fn axes_models(&self) -> u64 {
+        axes(&self.modules_per_arm)
+    }
+
     /// Writes the robot and its problems into `dir`; the order and the
     /// axes problem's paths.
     pub fn write(&self, dir: &Path) -> std::io::Result<(PathBuf, PathBuf)> {

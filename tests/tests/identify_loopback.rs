@@ -4,12 +4,12 @@
 //! runs here share it).
 
 use bodyschema_host::log::parse_log;
-use bodyschema_tests::{PATIENCE, SPEED, problem, seeded_truth};
+use bodyschema_tests::{patient_bus_section, problem, seeded_truth};
 use clap::Parser;
 
 /// Runs `bodyschema identify --loopback --speed 1000` with `extra` flags
 /// on a copy of `config` (next to `json`) whose `[bus]` timeouts and
-/// watchdog are [`PATIENCE`] of wall time: at the default 100 ms, a thread
+/// watchdog are the patient ones (`patient_bus_section`): at the default 100 ms, a thread
 /// descheduled that long on a busy machine ends the run with "no reply".
 /// Its JSON record into `json`; the record.
 #[allow(clippy::unwrap_used, reason = "a test helper: a panic fails its test")]
@@ -19,13 +19,11 @@ fn identify_loopback(
     extra: &[&str],
 ) -> serde_json::Value {
     let robot_dir = config.parent().unwrap().display().to_string();
-    let patience = PATIENCE.as_secs_f64() * SPEED;
     let patient = std::fs::read_to_string(config)
         .unwrap()
         .replace("robot = \"", &format!("robot = \"{robot_dir}/"))
-        + &format!(
-            "\n[bus]\nreply_timeout = {patience}\nheartbeat_timeout = {patience}\nwatchdog = {patience}\n"
-        );
+        + "\n"
+        + &patient_bus_section();
     let copy = json.with_file_name("patient.toml");
     std::fs::write(&copy, patient).unwrap();
     let base = ["bodyschema", "identify", "--loopback", "--config"];

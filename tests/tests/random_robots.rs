@@ -46,12 +46,7 @@ fn random_robots_end_confident_on_the_truth_or_with_the_truth_among_the_models_l
     for seed in 1..=12 {
         let robot = random_robot(seed);
         let (order, axes) = robot.write(&dir).unwrap();
-        let orders: usize = robot
-            .modules_per_arm
-            .iter()
-            .map(|&n| (1..=n).product::<usize>())
-            .product();
-        let problems = std::iter::once(axes).chain((orders <= 720).then_some(order));
+        let problems = std::iter::once(axes).chain((robot.order_models() <= 720).then_some(order));
         for path in problems {
             let result = one_trial(&path);
             let name = path.file_stem().unwrap().to_string_lossy().into_owned();
