@@ -163,8 +163,8 @@ impl ArmStack {
     }
 
     /// Poses the capsules grown by `graded.margin` (shrunk when negative,
-    /// down to a radius of zero), and tests them with that margin graded
-    /// along the arm (see [`GradedMargin`]).
+    /// below a radius of zero for links thinner than the margin), and tests
+    /// them with that margin graded along the arm (see [`GradedMargin`]).
     pub(crate) fn with_graded_margin(graded: GradedMargin) -> Self {
         ArmStack {
             margin: Some(graded.margin),
@@ -273,7 +273,13 @@ impl ArmStack {
                 for capsule in &module.link.capsules {
                     let mut capsule = capsule.transformed(&frame);
                     if let Some(margin) = self.margin {
-                        capsule.radius = (capsule.radius + margin).max(0.0);
+                        // Shrunk below zero when thinner than the margin:
+                        // the graded change adds back what the link's pose
+                        // error does not need, and the radius left decides
+                        // (against the world clamped at zero, by
+                        // `with_radius_change`; a pair's sum, by
+                        // `capsules_touch_within`).
+                        capsule.radius += margin;
                     }
                     let posed = PosedCapsule {
                         bound: capsule.bounding_sphere(),

@@ -342,3 +342,46 @@ fn links_few_joints_apart_meet_with_the_error_of_the_joints_between() {
     );
     assert!(arm_touches(&robot, &overlap, graded(-margin, still)));
 }
+
+#[test]
+fn a_link_thinner_than_the_margin_surely_touches_only_what_it_overlaps() {
+    // Links of 0.3, 0.1 and 0.3 m and 5 mm radius, joints of accuracy
+    // 0.001; folded at joint 1 by π − φ, link 2 comes back beside link 0,
+    // their axes 0.1 · sin φ apart. Shrunk by a margin of 3 cm, six times
+    // their radius, the pair's graded margin (joints 1 and 2 over 0.43 m:
+    // 0.6 mm) is all that is taken off their radii: they surely touch only
+    // where they overlap by more than that.
+    let robot = testing::straight_robot(
+        &[(Pose::identity(), &[0.3, 0.1, 0.3])],
+        0.005,
+        crate::kinematics::Axis::X,
+        0.001,
+        1,
+    );
+    let fold = |axes_apart: f32| [0.0, core::f32::consts::PI - (axes_apart / 0.1).asin(), 0.0];
+    let shrunk = Some(GradedMargin {
+        margin: -0.03,
+        half_steps: [0.0; MAX_MODULES],
+    });
+    // 2 cm clear: neither as built nor shrunk.
+    assert!(
+        !arm_touches(&robot, &fold(0.03), None),
+        "premise: free as built"
+    );
+    assert!(
+        !arm_touches(&robot, &fold(0.03), shrunk),
+        "2 cm clear is no sure touch"
+    );
+    // Overlapping by 8 mm: as built and shrunk.
+    assert!(
+        arm_touches(&robot, &fold(0.002), None),
+        "premise: overlapping"
+    );
+    assert!(arm_touches(&robot, &fold(0.002), shrunk), "a sure touch");
+    // Overlapping by less than the pair's margin: not sure.
+    assert!(arm_touches(&robot, &fold(0.0097), None), "premise: 0.3 mm");
+    assert!(
+        !arm_touches(&robot, &fold(0.0097), shrunk),
+        "within the margin"
+    );
+}
