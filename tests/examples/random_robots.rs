@@ -3,20 +3,35 @@
 //! and `bodyschema simulate`:
 //!
 //! ```text
-//! cargo run -p bodyschema-tests --example random_robots -- DIR FIRST LAST
+//! cargo run -p bodyschema-tests --example random_robots -- DIR FIRST LAST [straight|bent]
 //! ```
 //!
-//! writes `random-SEED.toml`, `random-SEED-order.toml` and
-//! `random-SEED-axes.toml` for every seed from FIRST to LAST, and prints one
+//! writes `random-SEED.toml` (`bent-SEED.toml` for the bent family),
+//! `random-SEED-order.toml` and `random-SEED-axes.toml` for every seed from
+//! FIRST to LAST (the straight family unless told), and prints one
 //! line per robot: its name, modules per arm, and the sizes of its two
 //! model spaces.
 
-use bodyschema_tests::random_robots::random_robot;
+use bodyschema_tests::random_robots::{Family, random_robot};
 
 fn main() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let [dir, first, last] = args.as_slice() else {
-        return Err("usage: random_robots DIR FIRST LAST".into());
+    let usage = "usage: random_robots DIR FIRST LAST [straight|bent]";
+    let (dir, first, last, family) = match args.as_slice() {
+        [dir, first, last] => (dir, first, last, Family::Straight),
+        [dir, first, last, family] => {
+            let family = match family.as_str() {
+                "straight" => Family::Straight,
+                "bent" => Family::Bent,
+                other => {
+                    return Err(format!(
+                        "family `{other}`: expected straight or bent; {usage}"
+                    ));
+                }
+            };
+            (dir, first, last, family)
+        }
+        _ => return Err(usage.into()),
     };
     let seed = |s: &str| {
         s.parse::<u64>()
@@ -25,7 +40,7 @@ fn main() -> Result<(), String> {
     let dir = std::path::Path::new(dir);
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     for s in seed(first)?..=seed(last)? {
-        let robot = random_robot(s);
+        let robot = random_robot(family, s);
         robot
             .write(dir)
             .map_err(|e| format!("{}: {e}", dir.display()))?;

@@ -1,25 +1,61 @@
 //! Seeded random modular robots, to check the identifier on robots that
-//! nobody tuned it to. Each has one to three arms of 3 to 8 modules (at most
-//! 6 per arm with two arms, 5 with three). Every joint is revolute about x,
-//! y or z, but for at most one prismatic module per arm (25 of the 69 arms
-//! of seeds 1 to 40 have one). The links have
-//! random lengths and radii. The world is a floor and one to three boxes or
-//! balls, placed out of every mount's way. This module writes the robot
-//! file and its order and axes problems. It does not run them.
+//! nobody tuned it to. Two families:
 //!
-//! Every link lies along its joint frame's z axis, and a link's only twist
-//! is about that axis. So at q = 0 every arm stands straight up, whatever
-//! the order or the axes, and the start pose is free for every candidate.
+//! - [`Family::Straight`]: one to three arms of 3 to 8 modules (at most 6 per
+//!   arm with two arms, 5 with three). Every link lies along its joint
+//!   frame's z axis and its only twist is a quarter turn about it, so at
+//!   q = 0 every arm stands straight up, whatever the order or the axes.
+//!   The world is a floor and one to three boxes or balls.
+//! - [`Family::Bent`]: one arm of 3 to 10 modules, two of 3 to 7 or three
+//!   of 3 to 5. Links are offset sideways (at most 12 cm over a whole arm),
+//!   twisted by any angle about their axis, the joint limits are not
+//!   symmetric and a prismatic stroke is up to 15 cm. Half the worlds have
+//!   a wall beside the arms, and one to three boxes or balls.
+//!
+//! Every joint is revolute about x, y or z, but for at most one prismatic
+//! module per arm. The obstacles are placed out of every mount's way by
+//! more than any arm's sideways drift at q = 0, so the start pose is free
+//! for the truth (and, in the straight family, for every candidate). This
+//! module writes the robot file and its order and axes problems. It does
+//! not run them.
 
 use rand_core::{Rng, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+/// Which kind of random robot to draw (module docs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Family {
+    Straight,
+    Bent,
+}
+
+impl Family {
+    /// The name's prefix: `random` or `bent`.
+    fn prefix(self) -> &'static str {
+        match self {
+            Family::Straight => "random",
+            Family::Bent => "bent",
+        }
+    }
+
+    /// The most modules per arm, with `arms` arms.
+    fn most_modules(self, arms: usize) -> usize {
+        match (self, arms) {
+            (Family::Straight, 1) => 8,
+            (Family::Straight, 2) => 6,
+            (Family::Bent, 1) => 10,
+            (Family::Bent, 2) => 7,
+            _ => 5,
+        }
+    }
+}
+
 /// A random robot and its two problems, as config files' text.
 #[derive(Debug, Clone)]
 pub struct RandomRobot {
-    /// `random-SEED`.
+    /// `random-SEED` or `bent-SEED`.
     pub name: String,
     pub modules_per_arm: Vec<usize>,
     pub robot: String,
@@ -34,6 +70,8 @@ const MOUNT_HEIGHT: f64 = 0.25;
 /// The least horizontal clearance between an obstacle and a mount, beyond
 /// the obstacle's half width (more than any link's radius).
 const CLEARANCE: f64 = 0.15;
+/// The most a bent arm's links are offset sideways, summed over the arm.
+const DRIFT: f64 = 0.12;
 
 struct Draw(Xoshiro256PlusPlus);
 
@@ -60,16 +98,12 @@ impl Draw {
     }
 }
 
-/// The robot of `seed`; the same seed gives the same robot.
-pub fn random_robot(seed: u64) -> RandomRobot {
+/// The robot of `family` and `seed`; the same pair gives the same robot.
+pub fn random_robot(family: Family, seed: u64) -> RandomRobot {
     let mut draw = Draw(Xoshiro256PlusPlus::seed_from_u64(seed));
-    let name = format!("random-{seed}");
+    let name = format!("{}-{seed}", family.prefix());
     let arms = draw.pick(&[1, 1, 2, 2, 3]);
-    let most = match arms {
-        1 => 8,
-        2 => 6,
-        _ => 5,
-    };
+    let most = family.most_modules(arms);
     let modules_per_arm: Vec<usize> = (0..arms).map(|_| draw.between(3, most)).collect();
     let total: usize = modules_per_arm.iter().sum();
     let mut robot = format!(
@@ -88,41 +122,34 @@ pub fn random_robot(seed: u64) -> RandomRobot {
              mount = {{ xyz = [{x:.3}, 0.0, {MOUNT_HEIGHT}], rpy = [0.0, 0.0, {yaw:.4}] }}\n"
         );
         let mut prismatic_left = draw.chance(0.5);
+        let mut drift_left = DRIFT;
         for m in 0..modules {
-            // Long enough that links two apart, straight up, do not touch.
-            let length = draw.uniform(0.12, 0.30);
-            let radius = draw.uniform(0.03, 0.055);
-            let twist = if draw.chance(1.0 / 3.0) {
-                std::f64::consts::FRAC_PI_2
-            } else {
-                0.0
+            let module = match family {
+                Family::Straight => straight_module(&mut draw, m, &mut prismatic_left),
+                Family::Bent => bent_module(&mut draw, m, &mut prismatic_left, &mut drift_left),
             };
-            let axis = draw.pick(&["x", "y", "z"]);
-            let joint = if prismatic_left && m > 0 && draw.chance(0.3) {
-                prismatic_left = false;
-                format!(
-                    "{{ kind = \"prismatic\", axis = \"{axis}\", lower = 0.0, upper = 0.12, \
-                     velocity = 0.2, accuracy = 0.0005 }}"
-                )
-            } else {
-                let limit = draw.uniform(1.8, 2.9);
-                let velocity = draw.uniform(1.5, 3.0);
-                format!(
-                    "{{ kind = \"revolute\", axis = \"{axis}\", lower = {:.3}, upper = {limit:.3}, \
-                     velocity = {velocity:.2} }}",
-                    -limit
-                )
-            };
-            let _ = writeln!(
-                robot,
-                "[[arm.module]]\nname = \"a{a}m{m}\"\njoint = {joint}\n\
-                 next = {{ xyz = [0.0, 0.0, {length:.3}], rpy = [0.0, 0.0, {twist:.6}] }}\n\
-                 capsules = [{{ a = [0.0, 0.0, 0.0], b = [0.0, 0.0, {length:.3}], radius = {radius:.3} }}]\n"
-            );
+            let _ = writeln!(robot, "[[arm.module]]\nname = \"a{a}m{m}\"\n{module}");
         }
     }
     robot += "[[obstacle]]\nname = \"floor\"\n\
               half_space = { normal = [0.0, 0.0, 1.0], offset = 0.0 }\n\n";
+    let clearance = match family {
+        Family::Straight => CLEARANCE,
+        Family::Bent => {
+            if draw.chance(0.5) {
+                // A wall along the row of mounts, on one side of it.
+                let distance = draw.uniform(0.35, 0.7);
+                let side = if draw.chance(0.5) { 1.0 } else { -1.0 };
+                let _ = writeln!(
+                    robot,
+                    "[[obstacle]]\nname = \"wall\"\n\
+                     half_space = {{ normal = [0.0, {:.1}, 0.0], offset = {:.3} }}\n",
+                    -side, -distance
+                );
+            }
+            CLEARANCE + DRIFT
+        }
+    };
     let wanted = draw.between(1, 3);
     let mut placed = 0;
     while placed < wanted {
@@ -139,7 +166,7 @@ pub fn random_robot(seed: u64) -> RandomRobot {
         let height = draw.uniform(0.3, 0.9);
         let in_the_way = mounts
             .iter()
-            .any(|&x| (cx - x).abs().max(cy.abs()) < half + CLEARANCE);
+            .any(|&x| (cx - x).abs().max(cy.abs()) < half + clearance);
         if in_the_way {
             continue;
         }
@@ -192,6 +219,89 @@ pub fn random_robot(seed: u64) -> RandomRobot {
         modules_per_arm,
         robot,
     }
+}
+
+/// One module of a straight arm: its joint, its link along z and, a third
+/// of the time, a quarter twist about it.
+fn straight_module(draw: &mut Draw, m: usize, prismatic_left: &mut bool) -> String {
+    // Long enough that links two apart, straight up, do not touch.
+    let length = draw.uniform(0.12, 0.30);
+    let radius = draw.uniform(0.03, 0.055);
+    let twist = if draw.chance(1.0 / 3.0) {
+        std::f64::consts::FRAC_PI_2
+    } else {
+        0.0
+    };
+    let axis = draw.pick(&["x", "y", "z"]);
+    let joint = if *prismatic_left && m > 0 && draw.chance(0.3) {
+        *prismatic_left = false;
+        format!(
+            "{{ kind = \"prismatic\", axis = \"{axis}\", lower = 0.0, upper = 0.12, \
+             velocity = 0.2, accuracy = 0.0005 }}"
+        )
+    } else {
+        let limit = draw.uniform(1.8, 2.9);
+        let velocity = draw.uniform(1.5, 3.0);
+        format!(
+            "{{ kind = \"revolute\", axis = \"{axis}\", lower = {:.3}, upper = {limit:.3}, \
+             velocity = {velocity:.2} }}",
+            -limit
+        )
+    };
+    module_text(&joint, [0.0, 0.0, length], twist, radius)
+}
+
+/// One module of a bent arm: like a straight one, but its link may be
+/// offset sideways (out of `drift_left`), its twist is any angle, its
+/// limits are not symmetric and a prismatic stroke is 6 to 15 cm.
+fn bent_module(
+    draw: &mut Draw,
+    m: usize,
+    prismatic_left: &mut bool,
+    drift_left: &mut f64,
+) -> String {
+    let length = draw.uniform(0.12, 0.30);
+    let radius = draw.uniform(0.025, 0.055);
+    let (mut dx, mut dy) = (0.0, 0.0);
+    if draw.chance(0.4) {
+        let offset = draw.uniform(0.0, 0.05).min(*drift_left);
+        let angle = draw.uniform(0.0, 2.0 * std::f64::consts::PI);
+        (dx, dy) = (offset * angle.cos(), offset * angle.sin());
+        *drift_left -= offset;
+    }
+    let twist = if draw.chance(0.5) {
+        draw.uniform(-std::f64::consts::PI, std::f64::consts::PI)
+    } else {
+        0.0
+    };
+    let axis = draw.pick(&["x", "y", "z"]);
+    let joint = if *prismatic_left && m > 0 && draw.chance(0.3) {
+        *prismatic_left = false;
+        let stroke = draw.uniform(0.06, 0.15);
+        format!(
+            "{{ kind = \"prismatic\", axis = \"{axis}\", lower = 0.0, upper = {stroke:.3}, \
+             velocity = 0.2, accuracy = 0.0005 }}"
+        )
+    } else {
+        let lower = -draw.uniform(1.2, 2.9);
+        let upper = draw.uniform(1.2, 2.9);
+        let velocity = draw.uniform(1.0, 3.0);
+        format!(
+            "{{ kind = \"revolute\", axis = \"{axis}\", lower = {lower:.3}, upper = {upper:.3}, \
+             velocity = {velocity:.2} }}"
+        )
+    };
+    module_text(&joint, [dx, dy, length], twist, radius)
+}
+
+/// A module's `joint`, `next` and capsule lines: the link is one capsule
+/// from the joint to the next module's frame.
+fn module_text(joint: &str, [x, y, z]: [f64; 3], twist: f64, radius: f64) -> String {
+    format!(
+        "joint = {joint}\n\
+         next = {{ xyz = [{x:.3}, {y:.3}, {z:.3}], rpy = [0.0, 0.0, {twist:.6}] }}\n\
+         capsules = [{{ a = [0.0, 0.0, 0.0], b = [{x:.3}, {y:.3}, {z:.3}], radius = {radius:.3} }}]\n"
+    )
 }
 
 /// M of the order problem: the orders of each arm's modules.

@@ -4,7 +4,8 @@
 use bodyschema_core::identify::{StopReason, StopRule};
 use bodyschema_host::config::Problem;
 use bodyschema_host::simulate::{TrialResult, run_trials};
-use bodyschema_tests::random_robots::random_robot;
+use bodyschema_tests::random_robots::{Family, random_robot};
+use std::ops::RangeInclusive;
 
 /// Tests in a row without an informative motion after which a run here
 /// ends indistinguishable: 50, not the default 250. Those are the slowest
@@ -30,21 +31,29 @@ fn one_trial(path: &std::path::Path) -> TrialResult {
         .unwrap_or_else(|| panic!("{}: no trial", path.display()))
 }
 
-/// The robots of seeds 1 to 12, the axes problem of each and the order
-/// problem of those with at most 6! orders: every run ends confident on the
-/// truth, or indistinguishable with the truth among the models left. It
-/// never fires on a wrong model, never drops the truth and never runs out
-/// of tests. Which of the two it ends with depends on the robot. A random
-/// robot has twins often, for example two rolls about their link axis next
-/// to each other. So the test asserts no rate of confident runs. It prints
-/// each run's end.
-#[test]
-fn random_robots_end_confident_on_the_truth_or_with_the_truth_among_the_models_left() {
-    let dir = std::env::temp_dir().join(format!("bodyschema-random-{}", std::process::id()));
+/// Runs the axes problem of each robot and the order problem of those with
+/// at most 6! orders, one trial each, and asserts that every run ends
+/// confident on the truth or indistinguishable with the truth among the
+/// models left: it never fires on a wrong model, never drops the truth and
+/// never runs out of tests. Which of the two it ends with depends on the
+/// robot. A random robot has twins often, for example two rolls about
+/// their link axis next to each other. So no rate of confident runs is
+/// asserted. It prints each run's end.
+#[allow(
+    clippy::panic,
+    clippy::unwrap_used,
+    reason = "a test helper: a panic fails its test"
+)]
+fn assert_confident_on_the_truth_or_tied_with_it(family: Family, seeds: RangeInclusive<u64>) {
+    let dir = std::env::temp_dir().join(format!(
+        "bodyschema-random-{family:?}-{}",
+        std::process::id()
+    ));
     std::fs::create_dir_all(&dir).unwrap();
-    let (mut runs, mut confident) = (0, 0);
-    for seed in 1..=12 {
-        let robot = random_robot(seed);
+    let (mut runs, mut confident, mut robots_run) = (0, 0, 0);
+    for seed in seeds {
+        let robot = random_robot(family, seed);
+        robots_run += 1;
         let (order, axes) = robot.write(&dir).unwrap();
         let problems = std::iter::once(axes).chain((robot.order_models() <= 720).then_some(order));
         for path in problems {
@@ -70,5 +79,18 @@ fn random_robots_end_confident_on_the_truth_or_with_the_truth_among_the_models_l
     }
     std::fs::remove_dir_all(&dir).unwrap();
     println!("{confident} of {runs} runs confident on the truth");
-    assert!(runs > 12, "some order problems among them");
+    assert!(runs > robots_run, "some order problems among them");
+}
+
+/// The straight robots of seeds 1 to 12.
+#[test]
+fn random_robots_end_confident_on_the_truth_or_with_the_truth_among_the_models_left() {
+    assert_confident_on_the_truth_or_tied_with_it(Family::Straight, 1..=12);
+}
+
+/// The bent robots of seeds 1 to 6: links offset sideways and twisted by
+/// any angle, arms of up to 10 modules, walls.
+#[test]
+fn bent_random_robots_end_confident_on_the_truth_or_with_the_truth_among_the_models_left() {
+    assert_confident_on_the_truth_or_tied_with_it(Family::Bent, 1..=6);
 }
