@@ -6,9 +6,9 @@
 //! cargo run -p bodyschema-tests --example random_robots -- DIR FIRST LAST [straight|bent]
 //! ```
 //!
-//! writes `random-SEED.toml` (`bent-SEED.toml` for the bent family),
-//! `random-SEED-order.toml` and `random-SEED-axes.toml` for every seed from
-//! FIRST to LAST (the straight family unless told), and prints one
+//! writes `NAME.toml`, `NAME-order.toml` and `NAME-axes.toml` for every
+//! seed from FIRST to LAST, NAME being `random-SEED` (the straight family,
+//! unless told) or `bent-SEED`, and prints one
 //! line per robot: its name, modules per arm, and the sizes of its two
 //! model spaces.
 
