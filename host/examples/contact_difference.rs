@@ -1,0 +1,61 @@
+//! How often two candidate orders of a problem's robot differ in contact:
+//! over uniform random configurations within the joint limits, how many
+//! touch something (the world or the robot itself) for each, and for one
+//! but not the other. Without margins: the capsules as described. A pair
+//! that almost never differs is a pair no contact test can tell apart.
+//!
+//! `cargo run --release -p bodyschema-host --example contact_difference -- CONFIG ORDER_A ORDER_B [DRAWS]`
+//!
+//! An ORDER lists, for each chain position, the module (by its index in the
+//! robot file, counted over all arms) that sits there, comma-separated:
+//! `0,3,4,1,2,5,7,6`. Each module keeps its own axis.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)]
+
+use bodyschema_core::collision::model_collides;
+use bodyschema_core::kinematics::{JointMotions, JointVector, Model, PosedRobot, Robot};
+use bodyschema_core::random::uniform;
+use bodyschema_host::config::Problem;
+use rand_core::SeedableRng;
+
+fn model(robot: &Robot, order: &str) -> Model {
+    let nominal = Model::nominal(robot);
+    let mut model = nominal;
+    let positions: Vec<usize> = order.split(',').map(|s| s.parse().unwrap()).collect();
+    assert_eq!(
+        positions.len(),
+        robot.module_count(),
+        "one module per position"
+    );
+    for (slot, &module) in model.slots_mut().iter_mut().zip(&positions) {
+        *slot = nominal.slots()[module];
+    }
+    model
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let problem = Problem::load(&args[1]).unwrap();
+    let (robot, world) = (&problem.setup.robot, &problem.setup.world);
+    let (a, b) = (model(robot, &args[2]), model(robot, &args[3]));
+    let draws: usize = args.get(4).map_or(20_000, |s| s.parse().unwrap());
+    let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(1);
+    let mut posed = PosedRobot::default();
+    let (mut touch_a, mut touch_b, mut only_a, mut only_b) = (0, 0, 0, 0);
+    for _ in 0..draws {
+        let mut q = JointVector::zeros(robot.module_count()).unwrap();
+        for (value, module) in q.as_mut_slice().iter_mut().zip(robot.modules()) {
+            *value = uniform(&mut rng, module.joint.lower, module.joint.upper);
+        }
+        let motions = JointMotions::new(robot, &q);
+        let hit_a = model_collides(robot, world, &a, &motions, &mut posed);
+        let hit_b = model_collides(robot, world, &b, &motions, &mut posed);
+        touch_a += usize::from(hit_a);
+        touch_b += usize::from(hit_b);
+        only_a += usize::from(hit_a && !hit_b);
+        only_b += usize::from(hit_b && !hit_a);
+    }
+    println!(
+        "{draws} uniform configurations: A touches in {touch_a}, B in {touch_b}; \
+         only A in {only_a}, only B in {only_b}"
+    );
+}
