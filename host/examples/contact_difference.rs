@@ -3,6 +3,10 @@
 //! touch something (the world or the robot itself) for each, and for one
 //! but not the other. Without margins: the capsules as described. A pair
 //! that almost never differs is a pair no contact test can tell apart.
+//! Where only one touches, it also prints how far the two are from
+//! agreeing: the least of the toucher's depth and the other's clearance
+//! (every capsule grown or shrunk alike until the verdict flips), the
+//! margin a test there could afford.
 //!
 //! `cargo run --release -p bodyschema-host --example contact_difference -- CONFIG ORDER_A ORDER_B [DRAWS]`
 //!
@@ -11,9 +15,12 @@
 //! `0,3,4,1,2,5,7,6`. Each module keeps its own axis.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)]
 
-use bodyschema_core::collision::model_collides;
-use bodyschema_core::kinematics::{JointMotions, JointVector, Model, PosedRobot, Robot};
+use bodyschema_core::collision::{collides, model_collides};
+use bodyschema_core::kinematics::{
+    JointMotions, JointVector, Model, PosedRobot, Robot, pose_robot,
+};
 use bodyschema_core::random::uniform;
+use bodyschema_core::world::World;
 use bodyschema_host::config::Problem;
 use rand_core::SeedableRng;
 
@@ -32,6 +39,33 @@ fn model(robot: &Robot, order: &str) -> Model {
     model
 }
 
+/// The least change of every capsule's radius (metres) that flips whether
+/// `model` at `motions` touches something, to 0.1 mm.
+fn distance_to_flip(robot: &Robot, world: &World, model: &Model, motions: &JointMotions) -> f32 {
+    let mut posed = PosedRobot::default();
+    pose_robot(robot, model, motions, &mut posed);
+    let touching = collides(robot, world, &posed);
+    let changed = |delta: f32| {
+        let mut grown = posed.clone();
+        for link in grown.capsules.iter_mut() {
+            link.capsule.radius += delta;
+            link.bound.radius += delta;
+        }
+        collides(robot, world, &grown)
+    };
+    let (mut agree, mut flip) = (0.0f32, 0.2f32);
+    while flip - agree > 1e-4 {
+        let mid = 0.5 * (agree + flip);
+        let delta = if touching { -mid } else { mid };
+        if changed(delta) == touching {
+            agree = mid;
+        } else {
+            flip = mid;
+        }
+    }
+    flip
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let problem = Problem::load(&args[1]).unwrap();
@@ -41,6 +75,7 @@ fn main() {
     let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(1);
     let mut posed = PosedRobot::default();
     let (mut touch_a, mut touch_b, mut only_a, mut only_b) = (0, 0, 0, 0);
+    let mut affordable = Vec::new();
     for _ in 0..draws {
         let mut q = JointVector::zeros(robot.module_count()).unwrap();
         for (value, module) in q.as_mut_slice().iter_mut().zip(robot.modules()) {
@@ -53,9 +88,23 @@ fn main() {
         touch_b += usize::from(hit_b);
         only_a += usize::from(hit_a && !hit_b);
         only_b += usize::from(hit_b && !hit_a);
+        if hit_a != hit_b {
+            let a_flip = distance_to_flip(robot, world, &a, &motions);
+            let b_flip = distance_to_flip(robot, world, &b, &motions);
+            affordable.push(a_flip.min(b_flip));
+        }
     }
+    affordable.sort_by(f32::total_cmp);
     println!(
         "{draws} uniform configurations: A touches in {touch_a}, B in {touch_b}; \
          only A in {only_a}, only B in {only_b}"
     );
+    if let (Some(largest), Some(median)) = (affordable.last(), affordable.get(affordable.len() / 2))
+    {
+        println!(
+            "where they differ, the margin a test could afford: median {:.1} mm, largest {:.1} mm",
+            1000.0 * median,
+            1000.0 * largest
+        );
+    }
 }
