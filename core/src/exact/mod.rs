@@ -47,8 +47,9 @@
 //! predict free of contact and clear at its end, so that it gets somewhere
 //! new, unless an identified arm can first move to where it is an obstacle
 //! that tells them apart ([`Exact::reposition`]); after `patience` tests
-//! in a row with no informative motion, the
-//! candidates left are [`Exact::stuck`]: indistinguishable by contact.
+//! in a row with no informative motion (when an arm's best is tied, one
+//! that changes the tie), the candidates left are [`Exact::stuck`]:
+//! indistinguishable by contact.
 //!
 //! Memory: one byte per candidate of every arm (10,080 for the Baxter
 //! order problem, 2,916 for its axes), in a [`Scores`] store, plus which still
@@ -121,7 +122,8 @@ pub struct ExactParams {
     pub confidence: f32,
     /// Largest change of any joint between two checked points of a path.
     pub check_spacing: f32,
-    /// Tests in a row without an informative motion after which the
+    /// Tests in a row without an informative motion (with the moving arm's
+    /// best tied: without one that changed the tie) after which the
     /// remaining candidates are reported indistinguishable.
     pub patience: u32,
     /// An arm with more candidates than this is sampled (when the store
@@ -553,6 +555,11 @@ impl<T: Scores> Exact<T> {
 
     fn weight(&self, level: u8) -> f32 {
         self.weights.get(usize::from(level)).copied().unwrap_or(0.0)
+    }
+
+    /// How many of one arm's live candidates are its best (level 0).
+    fn tied_best(&self, factor: &Factor) -> usize {
+        self.levels(factor).filter(|&(_, level)| level == 0).count()
     }
 
     /// Levels (mismatches behind the best) of the live candidates of one
@@ -1211,15 +1218,12 @@ impl<T: Scores> Exact<T> {
         collided: bool,
         rng: &mut dyn Rng,
     ) {
-        self.uninformative = if test.gain > 0.0 {
-            0
-        } else {
-            self.uninformative.saturating_add(1)
-        };
         let arm = usize::from(test.arm);
         let Some(factor) = self.factors.get(arm).copied() else {
+            self.uninformative = self.uninformative.saturating_add(1);
             return;
         };
+        let tied_before = self.tied_best(&factor);
         let screened = ScreenedWorld::new(world);
         let bounds = self.bounds(robot, arm);
         let mut chunk: heapless::Vec<usize, MAX_SAMPLE> = heapless::Vec::new();
@@ -1270,6 +1274,19 @@ impl<T: Scores> Exact<T> {
             }
         }
         self.rescore(arm);
+        // A test counts as informative when it was expected to be and, if
+        // the arm's best was tied, the tie changed: tests that only tell
+        // unlikely candidates apart cannot end a tie of twins.
+        let tie_changed = tied_before <= 1
+            || self
+                .factors
+                .get(arm)
+                .is_some_and(|f| self.tied_best(f) != tied_before);
+        self.uninformative = if test.gain > 0.0 && tie_changed {
+            0
+        } else {
+            self.uninformative.saturating_add(1)
+        };
         if T::KEEPS_HISTORY && factor.sampled {
             let recorded = Recorded {
                 q0: *q0,

@@ -272,6 +272,37 @@ fn posterior_follows_the_mismatches_and_far_candidates_are_dropped() {
 }
 
 #[test]
+fn an_expected_gain_that_leaves_a_tie_of_the_best_as_it_was_counts_toward_patience() {
+    let robot = testing::arm4();
+    let world = testing::arm4_world();
+    let space = OrderSpace::new(&robot).unwrap();
+    let mut exact = Exact::<InlineScores<24>>::new(&space, &robot, ExactParams::DEFAULT).unwrap();
+    let q0 = JointVector::zeros(4).unwrap();
+    // Standing still: every candidate predicts no contact, so observing it
+    // changes no candidate's level.
+    let still = ExactTest {
+        target: q0,
+        arm: 0,
+        gain: 0.5,
+    };
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+    let mut observe_with_best = |exact: &mut Exact<InlineScores<24>>, best: &[usize]| {
+        for (i, score) in exact.scores.iter_mut().enumerate() {
+            *score = if best.contains(&i) { 0 } else { 1 };
+        }
+        exact.rescore(0);
+        exact.observe(&space, &robot, &world, &q0, &still, false, &mut rng);
+        exact.uninformative
+    };
+    // Candidates 5 and 9 tied: the tie stays, so the test counts as one
+    // without information, however much it was expected to tell.
+    assert_eq!(observe_with_best(&mut exact, &[5, 9]), 1);
+    assert_eq!(observe_with_best(&mut exact, &[5, 9]), 2);
+    // One best: an expected gain counts, as before.
+    assert_eq!(observe_with_best(&mut exact, &[5]), 0);
+}
+
+#[test]
 fn the_models_tied_with_the_best_differ_from_it_in_one_arm() {
     let robot = testing::robot(2, 3);
     let space = OrderSpace::new(&robot).unwrap();
