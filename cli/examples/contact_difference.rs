@@ -8,13 +8,13 @@
 //! (every capsule grown or shrunk alike until the verdict flips), the
 //! margin a test there could afford.
 //!
-//! `cargo run --release -p bodyschema-host --example contact_difference -- CONFIG ORDER_A ORDER_B [DRAWS]`
+//! `cargo run --release -p bodyschema --example contact_difference -- CONFIG MODEL_A MODEL_B [DRAWS]`
 //!
-//! An ORDER lists, for each chain position, the module (by its index in the
-//! robot file, counted over all arms) that sits there, comma-separated:
-//! `0,3,4,1,2,5,7,6`. Each module keeps its own axis.
+//! A MODEL is in the syntax `simulate`, `identify` and `--truth` use, one
+//! module index per chain position with its axis: `"2z 0z 5y 6z 4z 1y 3y"`.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::indexing_slicing)]
 
+use bodyschema::modules::parse_truth;
 use bodyschema_core::collision::{collides, model_collides};
 use bodyschema_core::kinematics::{
     JointMotions, JointVector, Model, PosedRobot, Robot, pose_robot,
@@ -23,21 +23,6 @@ use bodyschema_core::random::uniform;
 use bodyschema_core::world::World;
 use bodyschema_host::config::Problem;
 use rand_core::SeedableRng;
-
-fn model(robot: &Robot, order: &str) -> Model {
-    let nominal = Model::nominal(robot);
-    let mut model = nominal;
-    let positions: Vec<usize> = order.split(',').map(|s| s.parse().unwrap()).collect();
-    assert_eq!(
-        positions.len(),
-        robot.module_count(),
-        "one module per position"
-    );
-    for (slot, &module) in model.slots_mut().iter_mut().zip(&positions) {
-        *slot = nominal.slots()[module];
-    }
-    model
-}
 
 /// The least change of every capsule's radius (metres) that flips whether
 /// `model` at `motions` touches something, to 0.1 mm.
@@ -70,7 +55,10 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let problem = Problem::load(&args[1]).unwrap();
     let (robot, world) = (&problem.setup.robot, &problem.setup.world);
-    let (a, b) = (model(robot, &args[2]), model(robot, &args[3]));
+    let (a, b) = (
+        parse_truth(&problem, &args[2]).unwrap(),
+        parse_truth(&problem, &args[3]).unwrap(),
+    );
     let draws: usize = args.get(4).map_or(20_000, |s| s.parse().unwrap());
     let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(1);
     let mut posed = PosedRobot::default();
