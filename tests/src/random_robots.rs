@@ -235,18 +235,11 @@ fn straight_module(draw: &mut Draw, m: usize, prismatic_left: &mut bool) -> Stri
     let axis = draw.pick(&["x", "y", "z"]);
     let joint = if *prismatic_left && m > 0 && draw.chance(0.3) {
         *prismatic_left = false;
-        format!(
-            "{{ kind = \"prismatic\", axis = \"{axis}\", lower = 0.0, upper = 0.12, \
-             velocity = 0.2, accuracy = 0.0005 }}"
-        )
+        prismatic_joint(axis, 0.12)
     } else {
         let limit = draw.uniform(1.8, 2.9);
         let velocity = draw.uniform(1.5, 3.0);
-        format!(
-            "{{ kind = \"revolute\", axis = \"{axis}\", lower = {:.3}, upper = {limit:.3}, \
-             velocity = {velocity:.2} }}",
-            -limit
-        )
+        revolute_joint(axis, -limit, limit, velocity)
     };
     module_text(&joint, [0.0, 0.0, length], twist, radius)
 }
@@ -277,21 +270,30 @@ fn bent_module(
     let axis = draw.pick(&["x", "y", "z"]);
     let joint = if *prismatic_left && m > 0 && draw.chance(0.3) {
         *prismatic_left = false;
-        let stroke = draw.uniform(0.06, 0.15);
-        format!(
-            "{{ kind = \"prismatic\", axis = \"{axis}\", lower = 0.0, upper = {stroke:.3}, \
-             velocity = 0.2, accuracy = 0.0005 }}"
-        )
+        prismatic_joint(axis, draw.uniform(0.06, 0.15))
     } else {
         let lower = -draw.uniform(1.2, 2.9);
         let upper = draw.uniform(1.2, 2.9);
         let velocity = draw.uniform(1.0, 3.0);
-        format!(
-            "{{ kind = \"revolute\", axis = \"{axis}\", lower = {lower:.3}, upper = {upper:.3}, \
-             velocity = {velocity:.2} }}"
-        )
+        revolute_joint(axis, lower, upper, velocity)
     };
     module_text(&joint, [dx, dy, length], twist, radius)
+}
+
+/// A prismatic joint along `axis`, from 0 to `stroke` metres.
+fn prismatic_joint(axis: &str, stroke: f64) -> String {
+    format!(
+        "{{ kind = \"prismatic\", axis = \"{axis}\", lower = 0.0, upper = {stroke:.3}, \
+         velocity = 0.2, accuracy = 0.0005 }}"
+    )
+}
+
+/// A revolute joint about `axis`.
+fn revolute_joint(axis: &str, lower: f64, upper: f64, velocity: f64) -> String {
+    format!(
+        "{{ kind = \"revolute\", axis = \"{axis}\", lower = {lower:.3}, upper = {upper:.3}, \
+         velocity = {velocity:.2} }}"
+    )
 }
 
 /// A module's `joint`, `next` and capsule lines: the link is one capsule
