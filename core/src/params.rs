@@ -81,6 +81,7 @@ pub enum Parameter {
     ExactFlipProbability,
     ExactConfidence,
     ExactCheckSpacing,
+    ExactAimedCheckSpacing,
     ExactPatience,
     ExactSampledAbove,
     ExactSampleStart,
@@ -108,6 +109,7 @@ impl Parameter {
             Parameter::ExactFlipProbability => "exact.flip_probability",
             Parameter::ExactConfidence => "exact.confidence",
             Parameter::ExactCheckSpacing => "exact.check_spacing",
+            Parameter::ExactAimedCheckSpacing => "exact.aimed_check_spacing",
             Parameter::ExactPatience => "exact.patience",
             Parameter::ExactSampledAbove => "exact.sampled_above",
             Parameter::ExactSampleStart => "exact.sample_start",
@@ -131,7 +133,9 @@ impl core::fmt::Display for Parameter {
             Parameter::Alpha => write!(f, "{name} must be between 1 and {MAX_ALPHA}"),
             Parameter::Beta => write!(f, "{name} must be between 1 and {MAX_SAMPLES}"),
             Parameter::Gamma => write!(f, "{name} must be between 1 and the population (μ + λ)"),
-            Parameter::StepSize | Parameter::ExactCheckSpacing => {
+            Parameter::StepSize
+            | Parameter::ExactCheckSpacing
+            | Parameter::ExactAimedCheckSpacing => {
                 write!(f, "{name} must be a positive number")
             }
             Parameter::PathChecks => write!(f, "{name} must be between 1 and {MAX_PATH_CHECKS}"),
@@ -281,7 +285,7 @@ impl Params {
 impl ExactParams {
     /// The first parameter out of range.
     pub fn check(&self) -> Result<(), Parameter> {
-        let checks: [(bool, Parameter); 8] = [
+        let checks: [(bool, Parameter); 9] = [
             (
                 (1..=MAX_PROPOSALS).contains(&self.proposals),
                 Parameter::ExactProposals,
@@ -301,6 +305,10 @@ impl ExactParams {
             (
                 self.check_spacing.is_finite() && self.check_spacing > 0.0,
                 Parameter::ExactCheckSpacing,
+            ),
+            (
+                self.aimed_check_spacing.is_finite() && self.aimed_check_spacing > 0.0,
+                Parameter::ExactAimedCheckSpacing,
             ),
             (self.patience >= 1, Parameter::ExactPatience),
             (self.sampled_above >= 1, Parameter::ExactSampledAbove),

@@ -91,7 +91,10 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 /// one motion of each arm not yet identified), 1 × 30 here where the host
 /// judges 16 × 128 (`ExactParams::DEFAULT`), to fit the time budget of one
 /// selection (docs/embedded.md has the host's trials with these values).
-/// The rest of the config's exact parameters are kept.
+/// Motions aimed where the few candidates left disagree are checked at the
+/// common spacing, not the host's finer one: checked finely they took the
+/// order run's dearest selection from 38 M to 60 M instructions. The rest
+/// of the config's exact parameters are kept.
 const TARGET_EXACT: TargetExact = TargetExact {
     proposals: 1,
     sample: 30,
@@ -282,6 +285,7 @@ fn identify<
     };
     params.exact.proposals = request.proposals.unwrap_or(TARGET_EXACT.proposals);
     params.exact.sample = request.sample.unwrap_or(TARGET_EXACT.sample);
+    params.exact.aimed_check_spacing = params.exact.check_spacing;
     if let Some(iterations) = request.iterations {
         params.max_iterations = iterations;
     }

@@ -42,7 +42,10 @@
 //! every motion. Each motion's gain is discounted by the share of
 //! candidates it leaves within a margin of something at its end, from
 //! where no motion could test them. When few candidates are left, half
-//! the proposals aim at configurations where they disagree; when no
+//! the proposals aim at configurations where they disagree, and their
+//! paths are checked more finely (`aimed_check_spacing`): the margin
+//! shrinks with the step, and twins that differ by millimetres are told
+//! apart only within a margin that small. When no
 //! motion is informative, the arm makes the one that most candidates
 //! predict free of contact and clear at its end, so that it gets somewhere
 //! new, unless an identified arm can first move to where it is an obstacle
@@ -122,6 +125,9 @@ pub struct ExactParams {
     pub confidence: f32,
     /// Largest change of any joint between two checked points of a path.
     pub check_spacing: f32,
+    /// The same for the motions aimed at configurations where the few
+    /// candidates left disagree: their contact margin shrinks with it.
+    pub aimed_check_spacing: f32,
     /// Tests in a row without an informative motion (with the moving arm's
     /// best tied: without one that changed the tie) after which the
     /// remaining candidates are reported indistinguishable.
@@ -142,6 +148,7 @@ impl ExactParams {
         flip_probability: 0.02,
         confidence: 0.999,
         check_spacing: 0.05,
+        aimed_check_spacing: 0.05 / 8.0,
         patience: 250,
         sampled_above: 362_880,
         sample_start: 32_768,
@@ -187,6 +194,9 @@ pub struct ExactTest {
     pub arm: u8,
     /// Expected information about the moving arm, in nats.
     pub gain: f32,
+    /// Largest change of any joint between two points of the path that
+    /// are checked: [`Exact::observe`] checks it as it was chosen.
+    pub spacing: f32,
 }
 
 /// Posed capsules of the still arms' likely candidates held at once; the
@@ -866,6 +876,7 @@ impl<T: Scores> Exact<T> {
             target: *q0,
             arm: open.first().copied().unwrap_or(0) as u8,
             gain: -1.0,
+            spacing: self.params.check_spacing,
         };
         // The still candidates the chosen test's turn drew, kept at the end
         // of that turn (observe poses them again; select does not read them).
@@ -909,7 +920,13 @@ impl<T: Scores> Exact<T> {
             let focused = slices.len() <= FOCUS_CANDIDATES;
             for proposal in 0..share.max(1) {
                 let verdicts = verdicts.get_mut(..slices.len()).unwrap_or_default();
-                let target = if focused && proposal % 2 == 1 {
+                let aimed = focused && proposal % 2 == 1;
+                let spacing = if aimed {
+                    self.params.aimed_check_spacing
+                } else {
+                    self.params.check_spacing
+                };
+                let target = if aimed {
                     focused_goal(
                         &bounds,
                         &screened,
@@ -930,7 +947,7 @@ impl<T: Scores> Exact<T> {
                     &slices,
                     q0,
                     &target,
-                    self.params.check_spacing,
+                    spacing,
                     still.as_ref(),
                     Needs::All,
                     verdicts,
@@ -974,6 +991,7 @@ impl<T: Scores> Exact<T> {
                             target,
                             arm: arm as u8,
                             gain: 0.0,
+                            spacing,
                         };
                         escape = Some((score, test, turn));
                     }
@@ -983,6 +1001,7 @@ impl<T: Scores> Exact<T> {
                         target,
                         arm: arm as u8,
                         gain,
+                        spacing,
                     };
                     best_turn = turn;
                 }
@@ -1189,6 +1208,7 @@ impl<T: Scores> Exact<T> {
                         target,
                         arm: mover as u8,
                         gain: 0.0,
+                        spacing: self.params.check_spacing,
                     };
                     chosen = Some((next, test));
                 }
@@ -1260,7 +1280,7 @@ impl<T: Scores> Exact<T> {
                 &slices,
                 q0,
                 &test.target,
-                self.params.check_spacing,
+                test.spacing,
                 still.as_ref(),
                 Needs::for_flag(collided),
                 verdicts,
@@ -1293,6 +1313,7 @@ impl<T: Scores> Exact<T> {
                 target: test.target,
                 arm: test.arm,
                 collided,
+                spacing: test.spacing,
             };
             // A store that keeps history is the condition of sampling.
             if self.scores.record(recorded) {

@@ -162,7 +162,7 @@ impl<T: Scores> Exact<T> {
                 &slices,
                 &test.q0,
                 &test.target,
-                self.params.check_spacing,
+                test.spacing,
                 still.as_ref(),
                 Needs::for_flag(test.collided),
                 verdicts,

@@ -16,6 +16,8 @@ pub struct Recorded {
     pub target: JointVector,
     pub arm: u8,
     pub collided: bool,
+    /// The spacing of its checked points ([`super::ExactTest::spacing`]).
+    pub spacing: f32,
 }
 
 /// One byte per candidate, empty until [`Scores::reset`], and optionally

@@ -284,6 +284,7 @@ fn an_expected_gain_that_leaves_a_tie_of_the_best_as_it_was_counts_toward_patien
         target: q0,
         arm: 0,
         gain: 0.5,
+        spacing: ExactParams::DEFAULT.check_spacing,
     };
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
     let mut observe_with_best = |exact: &mut Exact<InlineScores<24>>, best: &[usize]| {
@@ -300,6 +301,76 @@ fn an_expected_gain_that_leaves_a_tie_of_the_best_as_it_was_counts_toward_patien
     assert_eq!(observe_with_best(&mut exact, &[5, 9]), 2);
     // One best: an expected gain counts, as before.
     assert_eq!(observe_with_best(&mut exact, &[5]), 0);
+}
+
+#[test]
+fn a_test_is_observed_at_the_spacing_it_was_chosen_with() {
+    let robot = testing::arm4();
+    let world = testing::arm4_world();
+    let screened = ScreenedWorld::new(&world);
+    let space = OrderSpace::new(&robot).unwrap();
+    let mut exact = Exact::<InlineScores<24>>::new(&space, &robot, ExactParams::DEFAULT).unwrap();
+    let factor = *exact.factors.first().unwrap();
+    let mut slices = ArmSlices::new();
+    for index in 0..factor.size {
+        slices
+            .push(&Exact::<InlineScores<24>>::slice(
+                &space, &robot, &factor, 0, index,
+            ))
+            .unwrap();
+    }
+    let bounds = exact.bounds(&robot, 0);
+    let coarse = ExactParams::DEFAULT.check_spacing;
+    let fine = ExactParams::DEFAULT.aimed_check_spacing;
+    let q0 = JointVector::zeros(4).unwrap();
+    // A motion that some candidate would make near enough to a contact to
+    // be uncertain when checked coarsely (its margin covers the half
+    // steps), yet surely free when checked finely.
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+    let mut found = None;
+    for _ in 0..2000 {
+        let target = propose(&robot, 0, &q0, 2.0, &mut rng);
+        let at = |spacing| {
+            let mut verdicts = [Verdict::Free; 24];
+            predict_path(
+                &bounds,
+                &screened,
+                0,
+                &slices,
+                &q0,
+                &target,
+                spacing,
+                None,
+                Needs::All,
+                &mut verdicts,
+            );
+            verdicts
+        };
+        let (coarsely, finely) = (at(coarse), at(fine));
+        let parted =
+            (0..24).find(|&i| coarsely[i] == Verdict::Uncertain && finely[i] == Verdict::Free);
+        if let Some(index) = parted {
+            found = Some((target, index));
+            break;
+        }
+    }
+    let (target, index) = found.expect("a motion checked differently at the two spacings");
+    let mut observed = |spacing| {
+        exact.scores.iter_mut().for_each(|score| *score = 0);
+        exact.rescore(0);
+        let test = ExactTest {
+            target,
+            arm: 0,
+            gain: 0.5,
+            spacing,
+        };
+        exact.observe(&space, &robot, &world, &q0, &test, true, &mut rng);
+        exact.mismatches(0, index).map(|(m, _)| m)
+    };
+    // A contact contradicts a free verdict only: the candidate is scored by
+    // the spacing the test carries.
+    assert_eq!(observed(fine), Some(1));
+    assert_eq!(observed(coarse), Some(0));
 }
 
 #[test]

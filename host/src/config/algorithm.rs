@@ -31,6 +31,7 @@ pub(super) fn parameter_key(error: &Error) -> &'static str {
             Parameter::ExactFlipProbability => "exact.flip_probability",
             Parameter::ExactConfidence => "exact.confidence",
             Parameter::ExactCheckSpacing => "exact.check_spacing",
+            Parameter::ExactAimedCheckSpacing => "exact.aimed_check_spacing",
             Parameter::ExactPatience => "exact.patience",
             Parameter::ExactSampledAbove => "exact.sampled_above",
             Parameter::ExactSampleStart => "exact.sample_start",
@@ -122,6 +123,8 @@ pub struct ExactSection {
     pub confidence: f32,
     /// Largest joint change between checked points of a path.
     pub check_spacing: f32,
+    /// The same for motions aimed where the few candidates left disagree.
+    pub aimed_check_spacing: f32,
     /// Uninformative tests in a row after which the remaining candidates
     /// are reported indistinguishable.
     pub patience: u32,
@@ -140,6 +143,7 @@ impl Default for ExactSection {
             flip_probability: d.flip_probability,
             confidence: d.confidence,
             check_spacing: d.check_spacing,
+            aimed_check_spacing: d.aimed_check_spacing,
             patience: d.patience,
             sampled_above: d.sampled_above,
             sample_start: d.sample_start,
@@ -155,6 +159,7 @@ impl ExactSection {
             flip_probability: self.flip_probability,
             confidence: self.confidence,
             check_spacing: self.check_spacing,
+            aimed_check_spacing: self.aimed_check_spacing,
             patience: self.patience,
             sampled_above: self.sampled_above,
             sample_start: self.sample_start,

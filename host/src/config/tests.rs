@@ -106,6 +106,14 @@ fn semantic_errors_name_the_key_and_what_was_expected() {
     );
     assert_eq!(error.key, "algorithm.beta");
 
+    let error = load_error(
+        "aimed",
+        &(shipped_problem() + "\n[exact]\naimed_check_spacing = 0.0\n"),
+        None,
+    );
+    assert_eq!(error.key, "exact.aimed_check_spacing");
+    assert!(error.message.contains("positive number"), "{error}");
+
     let robot = EMBEDDED[3]
         .1
         .replace("start = [0.0, -0.55, 0.0, 0.75]", "start = [0.0, -0.55]");
