@@ -134,8 +134,8 @@ pub(crate) struct ArmStack {
     valid: usize,
     /// The position at which the posed prefix touched something.
     touched: Option<usize>,
-    /// Added to every capsule's radius as it is posed, the radius kept at
-    /// zero or more.
+    /// Added to every capsule's radius as it is posed (below zero for a
+    /// link thinner than a negative margin).
     margin: Option<Real>,
     /// How that margin is graded along the arm.
     graded: Option<GradedMargin>,
@@ -276,8 +276,8 @@ impl ArmStack {
                         // Shrunk below zero when thinner than the margin:
                         // the graded change adds back what the link's pose
                         // error does not need, and the radius left decides
-                        // (against the world clamped at zero, by
-                        // `with_radius_change`; a pair's sum, by
+                        // (against the world, how deep the segment must
+                        // reach; for a pair, their sum, by
                         // `capsules_touch_within`).
                         capsule.radius += margin;
                     }
@@ -383,13 +383,13 @@ impl GradedMargin {
     }
 }
 
-/// `capsule` with `change` added to its radius (never below zero) and to
-/// its bounding sphere's.
+/// `capsule` with `change` added to its radius and to its bounding
+/// sphere's. The radius may go below zero: the segment must then reach that
+/// deep into an obstacle (see [`crate::geometry::query`]).
 fn with_radius_change(capsule: &PosedCapsule, change: Real) -> PosedCapsule {
     let mut changed = *capsule;
-    let radius = (capsule.capsule.radius + change).max(0.0);
-    changed.bound.radius += radius - capsule.capsule.radius;
-    changed.capsule.radius = radius;
+    changed.capsule.radius += change;
+    changed.bound.radius += change;
     changed
 }
 

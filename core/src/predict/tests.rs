@@ -1,9 +1,11 @@
 use super::*;
 use crate::collision::touches_world;
+use crate::geometry::{Cuboid, Point};
 use crate::kinematics::{JointVector, pose_robot};
 use crate::random::{below, chance, uniform};
 use crate::space::{AxesSpace, ModelSpace, OrderSpace};
 use crate::testing;
+use crate::world::Shape;
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
 use std::vec::Vec;
@@ -259,8 +261,17 @@ fn apart_reaches_have_no_overlapping_bounds() {
 /// touches itself; with `graded`, its capsules grown by that margin graded
 /// along the arm.
 fn arm_touches(robot: &Robot, values: &[f32], graded: Option<GradedMargin>) -> bool {
-    let world = World::new(&[]).unwrap();
-    let screened = ScreenedWorld::new(&world);
+    arm_touches_in(robot, &World::new(&[]).unwrap(), values, graded)
+}
+
+/// [`arm_touches`], in `world`.
+fn arm_touches_in(
+    robot: &Robot,
+    world: &World,
+    values: &[f32],
+    graded: Option<GradedMargin>,
+) -> bool {
+    let screened = ScreenedWorld::new(world);
     let model = Model::nominal(robot);
     let motions = JointMotions::new(robot, &testing::q(values));
     let mut stack = match graded {
@@ -383,5 +394,46 @@ fn a_link_thinner_than_the_margin_surely_touches_only_what_it_overlaps() {
     assert!(
         !arm_touches(&robot, &fold(0.0097), shrunk),
         "within the margin"
+    );
+}
+
+#[test]
+fn a_link_thinner_than_its_pose_error_surely_touches_the_world_only_that_deep_inside() {
+    // One link of 0.3 m and 1 mm radius along z, its joint of accuracy
+    // 0.02: against the world its graded margin is 0.5 · 0.3 · 0.02 = 3 mm,
+    // so shrunk by a margin of 3 cm its radius is 1 − 3 = −2 mm, and it
+    // surely touches a box only where its axis reaches 2 mm inside.
+    let robot = testing::straight_robot(
+        &[(Pose::identity(), &[0.3])],
+        0.001,
+        crate::kinematics::Axis::X,
+        0.02,
+        1,
+    );
+    let shrunk = Some(GradedMargin {
+        margin: -0.03,
+        half_steps: [0.0; MAX_MODULES],
+    });
+    // A box whose face at x = −depth the link's axis (x = 0) crosses.
+    let box_with_axis_inside = |depth: f32| {
+        let corners = (
+            Point::new(-depth, -0.1, 0.1),
+            Point::new(0.2 - depth, 0.1, 0.2),
+        );
+        World::new(&[Shape::Cuboid(Cuboid::from_corners(corners.0, corners.1))]).unwrap()
+    };
+    for depth in [0.001, 0.003] {
+        assert!(
+            arm_touches_in(&robot, &box_with_axis_inside(depth), &[0.0], None),
+            "premise: {depth} inside touches as built"
+        );
+    }
+    assert!(
+        !arm_touches_in(&robot, &box_with_axis_inside(0.001), &[0.0], shrunk),
+        "1 mm inside is within the pose error"
+    );
+    assert!(
+        arm_touches_in(&robot, &box_with_axis_inside(0.003), &[0.0], shrunk),
+        "3 mm inside is a sure touch"
     );
 }

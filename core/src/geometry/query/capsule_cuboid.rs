@@ -1,7 +1,9 @@
 use super::Intersects;
 use crate::geometry::{Capsule, Cuboid, Point, Real};
 
-/// Exact capsule–box overlap.
+/// Exact capsule–box overlap. A capsule shrunk below a radius of zero
+/// overlaps where its segment reaches `-radius` deep into the box: where it
+/// meets the box with every face moved that far in.
 ///
 /// In the box frame the squared distance from the segment `p(t)`, `t` in
 /// `[0, 1]`, to the box is `sum_i max(0, |p_i(t)| - h_i)^2`: convex and
@@ -12,9 +14,21 @@ pub fn capsule_cuboid_exact(capsule: &Capsule, cuboid: &Cuboid) -> bool {
     let to_local = cuboid.world_to_local();
     let a = to_local * capsule.a;
     let d = to_local * capsule.b - a;
-    let h = cuboid.half_extents();
-    let limit = capsule.radius * capsule.radius;
-    if cuboid.local_point_distance_squared(&a) <= limit {
+    let depth = (-capsule.radius).max(0.0);
+    let h = cuboid.half_extents().add_scalar(-depth);
+    if h.iter().any(|&hi| hi < 0.0) {
+        return false;
+    }
+    let limit = capsule.radius.max(0.0) * capsule.radius.max(0.0);
+    let distance_squared = |p: &Point| {
+        p.coords
+            .iter()
+            .zip(h.iter())
+            .map(|(&pi, &hi)| (libm::fabsf(pi) - hi).max(0.0))
+            .map(|excess| excess * excess)
+            .sum::<Real>()
+    };
+    if distance_squared(&a) <= limit {
         return true;
     }
 
@@ -62,7 +76,7 @@ pub fn capsule_cuboid_exact(capsule: &Capsule, cuboid: &Cuboid) -> bool {
             mid
         };
         let p = Point::from(a.coords + d * t);
-        if cuboid.local_point_distance_squared(&p) <= limit {
+        if distance_squared(&p) <= limit {
             return true;
         }
         start = end;

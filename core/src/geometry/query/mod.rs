@@ -2,7 +2,10 @@
 //!
 //! Each file has an `*_exact` function (no bounding-volume reject, for
 //! callers that cache bounding spheres) and the [`Intersects`] impl, which
-//! rejects on bounding spheres first. Touching counts as intersecting.
+//! rejects on bounding spheres first. Touching counts as intersecting. A
+//! capsule of negative radius (a link shrunk by a margin wider than itself)
+//! meets an obstacle where its segment reaches that deep inside; between two
+//! capsules, only the sum of the radii counts.
 
 mod capsule_capsule;
 mod capsule_cuboid;

@@ -39,6 +39,15 @@ impl Cases {
         Capsule::new(a, b, self.uniform(0.0, 0.15))
     }
 
+    /// A [`Cases::capsule`] whose radius may be below zero, to -0.05.
+    pub fn shrunk_capsule(&mut self) -> Capsule {
+        let capsule = self.capsule();
+        Capsule {
+            radius: self.uniform(-0.05, 0.05),
+            ..capsule
+        }
+    }
+
     pub fn sphere(&mut self) -> Sphere {
         Sphere::new(self.point(0.4), self.uniform(0.0, 0.3))
     }
@@ -83,4 +92,18 @@ pub fn point_cuboid_distance(p: &Point, cuboid: &Cuboid) -> Real {
     cuboid
         .local_point_distance_squared(&(cuboid.world_to_local() * p))
         .sqrt()
+}
+
+/// Signed distance from a world point to a solid box: below zero inside, by
+/// the depth to the nearest face.
+pub fn point_cuboid_signed_distance(p: &Point, cuboid: &Cuboid) -> Real {
+    let local = cuboid.world_to_local() * p;
+    let outside = point_cuboid_distance(p, cuboid);
+    if outside > 0.0 {
+        return outside;
+    }
+    let h = cuboid.half_extents();
+    -(0..3)
+        .map(|i| h[i] - local[i].abs())
+        .fold(Real::INFINITY, Real::min)
 }

@@ -1,4 +1,4 @@
-use super::reference::{Cases, point_cuboid_distance, sampled_gap};
+use super::reference::{Cases, point_cuboid_distance, point_cuboid_signed_distance, sampled_gap};
 use super::*;
 use crate::geometry::Real;
 
@@ -81,6 +81,53 @@ fn capsule_half_space_matches_brute_force() {
         judge(capsule.intersects(&half_space), gap, &mut judged);
     }
     assert_both_verdicts_seen(judged);
+}
+
+/// Capsules shrunk below a radius of zero against each solid: an overlap
+/// is the segment reaching that deep inside, by signed distance.
+#[test]
+fn shrunk_capsules_overlap_where_their_segment_reaches_that_deep_inside() {
+    let mut cases = Cases::new(5);
+    let (mut sphere_judged, mut cuboid_judged, mut half_space_judged) = ((0, 0), (0, 0), (0, 0));
+    let mut shrunk_overlapping = 0;
+    for _ in 0..CASES {
+        let capsule = cases.shrunk_capsule();
+        let (sphere, cuboid, half_space) = (cases.sphere(), cases.cuboid(), cases.half_space());
+        let gap = sampled_gap(&capsule, |p| {
+            nalgebra::distance(p, &sphere.center) - sphere.radius
+        });
+        judge(capsule.intersects(&sphere), gap, &mut sphere_judged);
+        let gap = sampled_gap(&capsule, |p| point_cuboid_signed_distance(p, &cuboid));
+        let overlaps = capsule.intersects(&cuboid);
+        judge(overlaps, gap, &mut cuboid_judged);
+        shrunk_overlapping += usize::from(overlaps && capsule.radius < 0.0);
+        let gap = sampled_gap(&capsule, |p| half_space.signed_distance(p));
+        judge(capsule.intersects(&half_space), gap, &mut half_space_judged);
+    }
+    // Shrunk, fewer capsules overlap a sphere or a box than in the tests
+    // above: each verdict is asked of one case in twenty.
+    for (apart, overlapping) in [sphere_judged, cuboid_judged, half_space_judged] {
+        assert!(
+            apart > CASES / 20 && overlapping > CASES / 20,
+            "premise: {apart} apart, {overlapping} overlapping"
+        );
+    }
+    assert!(
+        shrunk_overlapping > CASES / 20,
+        "premise: only {shrunk_overlapping} shrunk capsules inside a box"
+    );
+    // Shrunk by more than a sphere's radius, not even through its centre.
+    use crate::geometry::{Capsule, Point, Sphere};
+    let through_centre = |radius| {
+        Capsule::new(
+            Point::new(-1.0, 0.0, 0.0),
+            Point::new(1.0, 0.0, 0.0),
+            radius,
+        )
+    };
+    let sphere = Sphere::new(Point::origin(), 0.03);
+    assert!(through_centre(-0.02).intersects(&sphere));
+    assert!(!through_centre(-0.04).intersects(&sphere));
 }
 
 #[test]
