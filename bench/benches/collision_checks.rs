@@ -11,7 +11,7 @@
 
 use bodyschema_core::collision::{collides, model_collides};
 use bodyschema_core::kinematics::{JointMotions, Model, PosedRobot, pose_robot};
-use bodyschema_core::random::uniform;
+use bodyschema_core::random::within_limits;
 use bodyschema_core::space::ModelSpace;
 use bodyschema_host::config::Problem;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -41,9 +41,7 @@ fn workloads(problem: &Problem) -> Vec<Workload> {
         let motions: Vec<JointMotions> = (0..PAIRS)
             .map(|_| {
                 let mut q = start;
-                for (value, module) in q.as_mut_slice().iter_mut().zip(robot.modules()) {
-                    *value = uniform(&mut rng, module.joint.lower, module.joint.upper);
-                }
+                within_limits(&mut rng, robot, 0..robot.module_count(), &mut q);
                 if name == "step_from_start" {
                     let distance = start.distance(&q);
                     q = robot.clamp(&start.lerp(

@@ -19,7 +19,7 @@ use bodyschema_core::collision::{collides, model_collides};
 use bodyschema_core::kinematics::{
     JointMotions, JointVector, Model, PosedRobot, Robot, pose_robot,
 };
-use bodyschema_core::random::uniform;
+use bodyschema_core::random::within_limits;
 use bodyschema_core::world::World;
 use bodyschema_host::config::Problem;
 use rand_core::SeedableRng;
@@ -66,9 +66,7 @@ fn main() {
     let mut affordable = Vec::new();
     for _ in 0..draws {
         let mut q = JointVector::zeros(robot.module_count()).unwrap();
-        for (value, module) in q.as_mut_slice().iter_mut().zip(robot.modules()) {
-            *value = uniform(&mut rng, module.joint.lower, module.joint.upper);
-        }
+        within_limits(&mut rng, robot, 0..robot.module_count(), &mut q);
         let motions = JointMotions::new(robot, &q);
         let hit_a = model_collides(robot, world, &a, &motions, &mut posed);
         let hit_b = model_collides(robot, world, &b, &motions, &mut posed);

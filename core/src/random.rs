@@ -1,6 +1,7 @@
 //! Small sampling helpers over any `rand_core::Rng`, so that every driver
 //! draws the same numbers from the same seed, and the seeds of one trial.
 
+use crate::kinematics::{JointVector, Robot};
 use rand_core::Rng;
 
 /// Uniform in `[0, 1)`, 24 bits of resolution.
@@ -25,6 +26,21 @@ pub fn below<R: Rng + ?Sized>(rng: &mut R, n: usize) -> usize {
 #[inline]
 pub fn chance<R: Rng + ?Sized>(rng: &mut R, p: f32) -> bool {
     unit(rng) < p
+}
+
+/// Draws the values of `q`'s joints in `joints` (module indices) uniformly
+/// within their limits, in index order; the other joints keep theirs.
+pub fn within_limits<R: Rng + ?Sized>(
+    rng: &mut R,
+    robot: &Robot,
+    joints: core::ops::Range<usize>,
+    q: &mut JointVector,
+) {
+    for (index, (value, module)) in q.as_mut_slice().iter_mut().zip(robot.modules()).enumerate() {
+        if joints.contains(&index) {
+            *value = uniform(rng, module.joint.lower, module.joint.upper);
+        }
+    }
 }
 
 /// The seeds of one trial, derived from the run's seed and the trial index

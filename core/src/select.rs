@@ -20,7 +20,7 @@
 use crate::evolve::Population;
 use crate::kinematics::{JointMotions, JointVector, PosedRobot, Robot};
 use crate::predict::Predictor;
-use crate::random::uniform;
+use crate::random::within_limits;
 use crate::sensor::SensorPdf;
 use crate::world::World;
 use rand_core::Rng;
@@ -66,9 +66,7 @@ struct Proposal {
 impl Proposal {
     fn draw(robot: &Robot, q0: &JointVector, params: &SelectParams, rng: &mut dyn Rng) -> Proposal {
         let mut random = *q0;
-        for (value, module) in random.as_mut_slice().iter_mut().zip(robot.modules()) {
-            *value = uniform(rng, module.joint.lower, module.joint.upper);
-        }
+        within_limits(rng, robot, 0..robot.module_count(), &mut random);
         let distance = q0.distance(&random);
         let t = if distance > params.step_size {
             params.step_size / distance

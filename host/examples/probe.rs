@@ -12,7 +12,7 @@ use bodyschema_core::collision::model_collides;
 use bodyschema_core::identify::{Action, StopRule};
 use bodyschema_core::kinematics::{JointMotions, JointVector, Model, PosedRobot};
 use bodyschema_core::plant::Plant;
-use bodyschema_core::random::uniform;
+use bodyschema_core::random::within_limits;
 use bodyschema_core::space::ModelSpace;
 use bodyschema_host::config::Problem;
 use bodyschema_host::seeds::TrialSeeds;
@@ -103,9 +103,7 @@ fn main() {
         let (mut q0, motions) = (s.start, 300);
         for _ in 0..motions {
             let mut random = q0;
-            for (v, m) in random.as_mut_slice().iter_mut().zip(s.robot.modules()) {
-                *v = uniform(&mut rng, m.joint.lower, m.joint.upper);
-            }
+            within_limits(&mut rng, &s.robot, 0..s.robot.module_count(), &mut random);
             let target = q0.lerp(
                 &random,
                 (params.selection.step_size / q0.distance(&random)).min(1.0),

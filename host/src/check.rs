@@ -14,7 +14,7 @@ use bodyschema_core::collision::{Contact, first_contact};
 use bodyschema_core::kinematics::{
     Axis, JointMotions, JointVector, Model, Module, PosedRobot, Robot, pose_robot,
 };
-use bodyschema_core::random::uniform;
+use bodyschema_core::random::within_limits;
 use bodyschema_core::space::ModelSpace;
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -257,13 +257,7 @@ pub fn check(problem: &Problem, models: usize, motions: usize, seed: u64) -> Che
     for arm in robot.arms() {
         for _ in 0..motions {
             let mut target = setup.start;
-            for joint in arm.positions() {
-                if let (Some(module), Some(q)) =
-                    (robot.module(joint), target.as_mut_slice().get_mut(joint))
-                {
-                    *q = uniform(&mut rng, module.joint.lower, module.joint.upper);
-                }
-            }
+            within_limits(&mut rng, robot, arm.positions(), &mut target);
             targets.push(target);
         }
     }

@@ -74,7 +74,7 @@ use crate::collision::ScreenedWorld;
 use crate::collision::{capsules_touch, capsules_touch_within};
 use crate::kinematics::{Arm, JointMotions, JointVector, Model, PosedCapsule, Robot, Slot};
 use crate::predict::{ArmStack, GradedMargin, Reach};
-use crate::random::{below, uniform};
+use crate::random::{below, uniform, within_limits};
 use crate::space::ModelSpace;
 use crate::world::World;
 use rand_core::Rng;
@@ -1430,18 +1430,9 @@ fn focused_goal(
 
 /// `q0` with arm `arm`'s joints drawn uniformly within their limits.
 fn random_goal(robot: &Robot, arm: usize, q0: &JointVector, rng: &mut dyn Rng) -> JointVector {
-    let range = robot.arms().get(arm).map_or(0..0, Arm::positions);
     let mut goal = *q0;
-    for (index, (value, module)) in goal
-        .as_mut_slice()
-        .iter_mut()
-        .zip(robot.modules())
-        .enumerate()
-    {
-        if range.contains(&index) {
-            *value = uniform(rng, module.joint.lower, module.joint.upper);
-        }
-    }
+    let joints = robot.arms().get(arm).map_or(0..0, Arm::positions);
+    within_limits(rng, robot, joints, &mut goal);
     goal
 }
 

@@ -303,9 +303,7 @@ fn predictions_and_the_plant_share_the_joint_reading() {
         predictor.plan(&members);
         for _ in 0..200 {
             let mut target = start;
-            for (value, module) in target.as_mut_slice().iter_mut().zip(robot.modules()) {
-                *value = crate::random::uniform(&mut rng, module.joint.lower, module.joint.upper);
-            }
+            crate::random::within_limits(&mut rng, robot, 0..robot.module_count(), &mut target);
             let q = start.lerp(&target, crate::random::uniform(&mut rng, 0.0, 0.6));
             let motions = JointMotions::new(robot, &q);
             let truth_collides = model_collides(robot, &world, &truth, &motions, &mut scratch);

@@ -2,7 +2,7 @@ use super::*;
 use crate::collision::touches_world;
 use crate::geometry::{Cuboid, Point};
 use crate::kinematics::{JointVector, pose_robot};
-use crate::random::{below, chance, uniform};
+use crate::random::{below, chance, uniform, within_limits};
 use crate::space::{AxesSpace, ModelSpace, OrderSpace};
 use crate::testing;
 use crate::world::Shape;
@@ -49,9 +49,7 @@ fn tally(robot: &Robot, world: &World, model: &Model, q: &JointVector, seen: &mu
 /// A joint vector on the way from `start` to a random one.
 fn near(robot: &Robot, start: &JointVector, rng: &mut Xoshiro256PlusPlus) -> JointVector {
     let mut random = *start;
-    for (value, module) in random.as_mut_slice().iter_mut().zip(robot.modules()) {
-        *value = uniform(rng, module.joint.lower, module.joint.upper);
-    }
+    within_limits(rng, robot, 0..robot.module_count(), &mut random);
     start.lerp(&random, uniform(rng, 0.0, 1.0))
 }
 

@@ -1,6 +1,7 @@
 use super::*;
 use crate::geometry::{HalfSpace, Pose, Vector};
 use crate::kinematics::{Axis, Model, Slot};
+use crate::random::uniform;
 use crate::testing;
 use crate::world::Shape;
 use rand_core::SeedableRng;
@@ -376,9 +377,7 @@ fn predictions_are_fractions_of_the_samples() {
             };
             for _ in 0..20 {
                 let mut q0 = JointVector::zeros(8).unwrap();
-                for (value, module) in q0.as_mut_slice().iter_mut().zip(robot.modules()) {
-                    *value = uniform(&mut rng, module.joint.lower, module.joint.upper);
-                }
+                within_limits(&mut rng, &robot, 0..robot.module_count(), &mut q0);
                 let s = select_test(
                     &robot,
                     &world,
