@@ -3,7 +3,7 @@ use bodyschema_core::identify::StopRule;
 use bodyschema_host::check::structural_warnings;
 use bodyschema_host::config::{Problem, StrategyName, check_trials};
 use bodyschema_host::output::check_file;
-use bodyschema_host::simulate::{Summary, run_trials};
+use bodyschema_host::simulate::{Summary, TrialResult, run_trials};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -154,11 +154,13 @@ pub fn run(args: Args) -> Result<(), CliError> {
     );
     println!("wall time {:.1} s", summary.wall_s);
     if let Some(path) = &args.json {
-        std::fs::write(
-            path,
-            serde_json::to_string_pretty(&summary.to_json())? + "\n",
-        )
-        .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        let mut json = summary.to_json();
+        if let Some(object) = json.as_object_mut() {
+            let per_trial = results.iter().map(TrialResult::to_json).collect();
+            object.insert("per_trial".into(), serde_json::Value::Array(per_trial));
+        }
+        std::fs::write(path, serde_json::to_string_pretty(&json)? + "\n")
+            .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
     Ok(())
 }

@@ -143,6 +143,33 @@ impl TrialResult {
     pub fn confident_verdict(&self) -> Option<bool> {
         self.outcome.confident.map(|(_, model)| model == self.truth)
     }
+
+    /// The trial's record in `simulate --json`'s `per_trial`: how it ended
+    /// and after how many tests, so that two runs of the same seed can be
+    /// compared trial by trial. `confident_on_truth` is null where the
+    /// confident rule did not fire.
+    pub fn to_json(&self) -> serde_json::Value {
+        let end = match self.outcome.reason {
+            StopReason::FoundTruth => "found_truth",
+            StopReason::Confident => "confident",
+            StopReason::Indistinguishable => "indistinguishable",
+            StopReason::MaxIterations => "max_iterations",
+        };
+        serde_json::json!({
+            "trial": self.trial,
+            "end": end,
+            "tests": self.outcome.tests,
+            "collisions": self.outcome.collisions,
+            "confident_on_truth": self.confident_verdict(),
+            "wrong_elements": self.wrong_elements,
+            "truth": self.truth.to_string(),
+            "reported": self.outcome.fittest.to_string(),
+            "truth_tied": self.truth_tied,
+            "ties_commute": self.ties_commute,
+            "sensor_errors": self.sensor_errors,
+            "test_length": self.test_length,
+        })
+    }
 }
 
 /// Everything one trial runs: its hidden truth, the simulated robot and the

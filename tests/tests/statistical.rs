@@ -113,6 +113,38 @@ fn every_test_of_the_exact_strategy_is_one_counted_plant_move() {
     assert_eq!(summary.sensor_error_rate, 1.0);
 }
 
+/// `simulate --json`'s per-trial record says how each trial ended, after
+/// how many tests, and on which model.
+#[test]
+fn each_trial_record_says_how_it_ended_after_how_many_tests_and_on_what() {
+    let problem = problem("arm4-order.toml");
+    let params = problem
+        .params(StopRule::Confident)
+        .unwrap_or_else(|(k, m)| panic!("{k}: {m}"));
+    let results = run_trials(&problem, &params, 1, 3, &|_| {}).unwrap_or_else(|e| panic!("{e}"));
+    for result in &results {
+        let record = result.to_json();
+        assert_eq!(record["trial"], result.trial);
+        assert_eq!(record["tests"], result.outcome.tests);
+        assert_eq!(record["truth"], result.truth.to_string());
+        assert_eq!(record["reported"], result.outcome.fittest.to_string());
+        assert_eq!(record["wrong_elements"], result.wrong_elements);
+        let (end, on_truth) = (record["end"].as_str(), &record["confident_on_truth"]);
+        match result.outcome.reason {
+            StopReason::Confident => {
+                assert_eq!(end, Some("confident"));
+                assert_eq!(on_truth, result.outcome.fittest == result.truth);
+            }
+            StopReason::Indistinguishable => {
+                assert_eq!(end, Some("indistinguishable"));
+                assert!(on_truth.is_null());
+            }
+            other => panic!("trial {} ended {other:?}", result.trial),
+        }
+    }
+    assert_ne!(results[0].truth, results[1].truth, "premise: two truths");
+}
+
 /// Where the default strategy samples, and where it hands over to the
 /// paper's: one arm of 9 modules (snake9, 9! = 362,880 orders) is scored
 /// exactly, every candidate; snake10's arm of 10 (10! orders) is sampled,
