@@ -144,8 +144,9 @@ pub enum StopReason {
     FoundTruth,
     Confident,
     /// Exact strategy, confident rule: for `exact.patience` tests no motion
-    /// could tell the candidates that still matter apart; the fittest is
-    /// one of several models no contact distinguishes.
+    /// could tell the candidates that still matter apart (for
+    /// `exact.barren_patience` tests, no configuration could part the tied
+    /// best); the fittest is one of several models no contact distinguishes.
     Indistinguishable,
     MaxIterations,
 }

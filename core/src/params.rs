@@ -83,6 +83,7 @@ pub enum Parameter {
     ExactCheckSpacing,
     ExactAimedCheckSpacing,
     ExactPatience,
+    ExactBarrenPatience,
     ExactSampledAbove,
     ExactSampleStart,
 }
@@ -111,6 +112,7 @@ impl Parameter {
             Parameter::ExactCheckSpacing => "exact.check_spacing",
             Parameter::ExactAimedCheckSpacing => "exact.aimed_check_spacing",
             Parameter::ExactPatience => "exact.patience",
+            Parameter::ExactBarrenPatience => "exact.barren_patience",
             Parameter::ExactSampledAbove => "exact.sampled_above",
             Parameter::ExactSampleStart => "exact.sample_start",
         }
@@ -126,6 +128,7 @@ impl core::fmt::Display for Parameter {
             | Parameter::ChildrenPerParent
             | Parameter::Tournament
             | Parameter::ExactPatience
+            | Parameter::ExactBarrenPatience
             | Parameter::ExactSampledAbove
             | Parameter::ExactSampleStart => write!(f, "{name} must be at least 1"),
             Parameter::SeedProbability => write!(f, "{name} must be in [0, 1]"),
@@ -285,7 +288,7 @@ impl Params {
 impl ExactParams {
     /// The first parameter out of range.
     pub fn check(&self) -> Result<(), Parameter> {
-        let checks: [(bool, Parameter); 9] = [
+        let checks: [(bool, Parameter); 10] = [
             (
                 (1..=MAX_PROPOSALS).contains(&self.proposals),
                 Parameter::ExactProposals,
@@ -311,6 +314,7 @@ impl ExactParams {
                 Parameter::ExactAimedCheckSpacing,
             ),
             (self.patience >= 1, Parameter::ExactPatience),
+            (self.barren_patience >= 1, Parameter::ExactBarrenPatience),
             (self.sampled_above >= 1, Parameter::ExactSampledAbove),
             (self.sample_start >= 1, Parameter::ExactSampleStart),
         ];

@@ -155,6 +155,7 @@ fuzz_target!(|input: &[u8]| {
             params.exact.proposals = bounded(b.byte()?, PROPOSALS, MAX_PROPOSALS + 1);
             params.exact.sample = bounded(b.byte()?, SAMPLE, MAX_SAMPLE + 1);
             params.exact.patience = u32::from(b.byte()? % 40);
+            params.exact.barren_patience = u32::from(b.byte()? % 40);
             params.exact.check_spacing = b.f32()?;
             Some(())
         })?;

@@ -47,7 +47,7 @@ pub mod order {
     pub const SENSOR: SensorPdf = SensorPdf::Uniform;
     /// The config's parameters (its strategy, the confident rule).
     pub fn params() -> Params {
-        Params { population: 90, evolution: EvolutionParams { children_per_parent: 5, tournament: 90, seed_probability: 0.01f32, max_redraws: 1000 }, selection: SelectParams { proposals: 5, samples: 5, judges: 30, step_size: 2.0f32, sensor: SensorPdf::Uniform, path_checks: 4 }, tests_per_iteration: 30, max_iterations: 50, confirm_tests: 90, stop_rule: StopRule::Confident, strategy: Strategy::Exact, exact: ExactParams { proposals: 16, sample: 128, flip_probability: 0.02f32, confidence: 0.999f32, check_spacing: 0.05f32, aimed_check_spacing: 0.00625f32, patience: 250, sampled_above: 362880, sample_start: 32768 } }
+        Params { population: 90, evolution: EvolutionParams { children_per_parent: 5, tournament: 90, seed_probability: 0.01f32, max_redraws: 1000 }, selection: SelectParams { proposals: 5, samples: 5, judges: 30, step_size: 2.0f32, sensor: SensorPdf::Uniform, path_checks: 4 }, tests_per_iteration: 30, max_iterations: 50, confirm_tests: 90, stop_rule: StopRule::Confident, strategy: Strategy::Exact, exact: ExactParams { proposals: 16, sample: 128, flip_probability: 0.02f32, confidence: 0.999f32, check_spacing: 0.05f32, aimed_check_spacing: 0.00625f32, patience: 250, barren_patience: 25, sampled_above: 362880, sample_start: 32768 } }
     }
 }
 /// `configs/baxter-axes.toml` and its robot.
@@ -97,6 +97,6 @@ pub mod axes {
     pub const SENSOR: SensorPdf = SensorPdf::Uniform;
     /// The config's parameters (its strategy, the confident rule).
     pub fn params() -> Params {
-        Params { population: 60, evolution: EvolutionParams { children_per_parent: 5, tournament: 60, seed_probability: 0.01f32, max_redraws: 1000 }, selection: SelectParams { proposals: 5, samples: 5, judges: 20, step_size: 2.0f32, sensor: SensorPdf::Uniform, path_checks: 4 }, tests_per_iteration: 10, max_iterations: 50, confirm_tests: 30, stop_rule: StopRule::Confident, strategy: Strategy::Exact, exact: ExactParams { proposals: 16, sample: 128, flip_probability: 0.02f32, confidence: 0.999f32, check_spacing: 0.05f32, aimed_check_spacing: 0.00625f32, patience: 250, sampled_above: 362880, sample_start: 32768 } }
+        Params { population: 60, evolution: EvolutionParams { children_per_parent: 5, tournament: 60, seed_probability: 0.01f32, max_redraws: 1000 }, selection: SelectParams { proposals: 5, samples: 5, judges: 20, step_size: 2.0f32, sensor: SensorPdf::Uniform, path_checks: 4 }, tests_per_iteration: 10, max_iterations: 50, confirm_tests: 30, stop_rule: StopRule::Confident, strategy: Strategy::Exact, exact: ExactParams { proposals: 16, sample: 128, flip_probability: 0.02f32, confidence: 0.999f32, check_spacing: 0.05f32, aimed_check_spacing: 0.00625f32, patience: 250, barren_patience: 25, sampled_above: 362880, sample_start: 32768 } }
     }
 }

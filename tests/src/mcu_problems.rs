@@ -278,7 +278,7 @@ fn params_literal(p: &Params) -> String {
         "Params {{ population: {}, evolution: EvolutionParams {{ children_per_parent: {}, tournament: {}, seed_probability: {}, max_redraws: {} }}, \
          selection: SelectParams {{ proposals: {}, samples: {}, judges: {}, step_size: {}, sensor: SensorPdf::{:?}, path_checks: {} }}, \
          tests_per_iteration: {}, max_iterations: {}, confirm_tests: {}, stop_rule: StopRule::{:?}, strategy: Strategy::{:?}, \
-         exact: ExactParams {{ proposals: {}, sample: {}, flip_probability: {}, confidence: {}, check_spacing: {}, aimed_check_spacing: {}, patience: {}, sampled_above: {}, sample_start: {} }} }}",
+         exact: ExactParams {{ proposals: {}, sample: {}, flip_probability: {}, confidence: {}, check_spacing: {}, aimed_check_spacing: {}, patience: {}, barren_patience: {}, sampled_above: {}, sample_start: {} }} }}",
         p.population,
         e.children_per_parent,
         e.tournament,
@@ -302,6 +302,7 @@ fn params_literal(p: &Params) -> String {
         f(x.check_spacing),
         f(x.aimed_check_spacing),
         x.patience,
+        x.barren_patience,
         x.sampled_above,
         x.sample_start
     )

@@ -52,7 +52,11 @@
 //! that tells them apart ([`Exact::reposition`]); after `patience` tests
 //! in a row with no informative motion (when an arm's best is tied, one
 //! that changes the tie), the candidates left are [`Exact::stuck`]:
-//! indistinguishable by contact.
+//! indistinguishable by contact. Sooner, after `barren_patience` such tests,
+//! when at each of them every open arm's best was a tie of few candidates
+//! and none of up to 1,024 uniform configurations parted it (one pose of a
+//! tied candidate for each candidate path the test judged): twins that
+//! touch alike wherever they are posed.
 //!
 //! Memory: one byte per candidate of every arm (10,080 for the Baxter
 //! order problem, 2,916 for its axes), in a [`Scores`] store, plus which still
@@ -95,6 +99,8 @@ pub const MAX_CHECKS: usize = 256;
 const FOCUS_CANDIDATES: usize = 8;
 /// Configurations drawn to find one where the candidates left disagree.
 const FOCUS_DRAWS: usize = 32;
+/// Configurations drawn, each test, to find one that parts a tie of few.
+const BARREN_DRAWS: usize = 1024;
 /// Motions of an identified arm tried when no motion of the others is
 /// informative ([`Exact::reposition`]).
 const REPOSITIONS: usize = 16;
@@ -132,6 +138,11 @@ pub struct ExactParams {
     /// best tied: without one that changed the tie) after which the
     /// remaining candidates are reported indistinguishable.
     pub patience: u32,
+    /// The same, for tests in a row at which every open arm's best was a
+    /// tie of few candidates that none of up to 1,024 uniform
+    /// configurations parted: candidates that touch alike wherever they are
+    /// posed.
+    pub barren_patience: u32,
     /// An arm with more candidates than this is sampled (when the store
     /// keeps the tests made: only some of its candidates are scored).
     pub sampled_above: usize,
@@ -150,6 +161,7 @@ impl ExactParams {
         check_spacing: 0.05,
         aimed_check_spacing: 0.05 / 8.0,
         patience: 250,
+        barren_patience: 25,
         sampled_above: 362_880,
         sample_start: 32_768,
     };
@@ -405,6 +417,12 @@ pub struct Exact<T> {
     /// Tests in a row for which no proposed motion could tell any two
     /// relevant candidates apart.
     uninformative: u32,
+    /// Of those, the last tests in a row that were barren: every open arm's
+    /// best a tie of few, and no configuration drawn parted it.
+    barren: u32,
+    /// Whether the last selection found, or could not rule out, a
+    /// configuration that parts a tie of an open arm's best.
+    tie_may_part: bool,
     /// The still candidates the test chosen last was judged against, posed
     /// again by [`Exact::observe`].
     still: StillDraw,
@@ -435,6 +453,8 @@ impl<T: Scores> Exact<T> {
             margin: 1,
             contact_margin: [0.0; MAX_ARMS],
             uninformative: 0,
+            barren: 0,
+            tie_may_part: true,
             still: StillDraw::new(),
         }
     }
@@ -549,10 +569,11 @@ impl<T: Scores> Exact<T> {
     }
 
     /// Whether the last `patience` tests found no motion that tells the
-    /// candidates that still matter apart: they are indistinguishable by
-    /// contact, within the contact margin.
+    /// candidates that still matter apart, or the last `barren_patience`
+    /// found no configuration that parts the tied best: they are
+    /// indistinguishable by contact, within the contact margin.
     pub fn stuck(&self) -> bool {
-        self.uninformative >= self.params.patience
+        self.uninformative >= self.params.patience || self.barren >= self.params.barren_patience
     }
 
     /// Candidates still scored, over all arms.
@@ -892,6 +913,8 @@ impl<T: Scores> Exact<T> {
         let mut end_verdicts = [Verdict::Free; MAX_SAMPLE];
         let mut drawn = StillDraw::new();
         let mut still = None;
+        // Not looked for when it could not end a run before `patience`.
+        self.tie_may_part = self.params.barren_patience >= self.params.patience;
         for (turn, &arm) in open.iter().enumerate() {
             let Some(factor) = self.factors.get(arm) else {
                 continue;
@@ -1005,6 +1028,24 @@ impl<T: Scores> Exact<T> {
                     };
                     best_turn = turn;
                 }
+            }
+            // Whether this arm's best is a tie of few that no configuration
+            // parts (the slices are scratch from here on).
+            if !self.tie_may_part {
+                self.tie_may_part = !(focused && best_tied(&sample))
+                    || tie_parts::<T, _>(
+                        space,
+                        robot,
+                        &screened,
+                        factor,
+                        arm,
+                        &sample,
+                        q0,
+                        still.as_ref(),
+                        rng,
+                        budget,
+                        (&bounds, &mut slices, &mut verdicts),
+                    );
             }
             // The test chosen so far is this turn's, or one whose still
             // candidates are kept already.
@@ -1241,6 +1282,7 @@ impl<T: Scores> Exact<T> {
         let arm = usize::from(test.arm);
         let Some(factor) = self.factors.get(arm).copied() else {
             self.uninformative = self.uninformative.saturating_add(1);
+            self.barren = 0;
             return;
         };
         let tied_before = self.tied_best(&factor);
@@ -1302,11 +1344,19 @@ impl<T: Scores> Exact<T> {
                 .factors
                 .get(arm)
                 .is_some_and(|f| self.tied_best(f) != tied_before);
-        self.uninformative = if test.gain > 0.0 && tie_changed {
+        let informative = test.gain > 0.0 && tie_changed;
+        self.uninformative = if informative {
             0
         } else {
             self.uninformative.saturating_add(1)
         };
+        self.barren = if informative || self.tie_may_part {
+            0
+        } else {
+            self.barren.saturating_add(1)
+        };
+        // Until the next selection says otherwise.
+        self.tie_may_part = true;
         if T::KEEPS_HISTORY && factor.sampled {
             let recorded = Recorded {
                 q0: *q0,
@@ -1409,23 +1459,79 @@ fn focused_goal(
     let mut goal = *q0;
     for _ in 0..FOCUS_DRAWS {
         goal = random_goal(bounds.robot, arm, q0, rng);
-        predict_path(
-            bounds,
-            world,
-            arm,
-            slices,
-            &goal,
-            &goal,
-            1.0,
-            still,
-            Needs::All,
-            verdicts,
-        );
-        if verdicts.contains(&Verdict::Touches) && verdicts.contains(&Verdict::Free) {
+        if disagree_at(bounds, world, arm, slices, &goal, still, verdicts) {
             break;
         }
     }
     goal
+}
+
+/// Whether two of `slices` disagree at `q` (one surely touches, another
+/// is surely free); their verdicts in `verdicts`.
+fn disagree_at(
+    bounds: &Bounds,
+    world: &ScreenedWorld<'_>,
+    arm: usize,
+    slices: &ArmSlices,
+    q: &JointVector,
+    still: Option<&Still>,
+    verdicts: &mut [Verdict],
+) -> bool {
+    predict_path(
+        bounds,
+        world,
+        arm,
+        slices,
+        q,
+        q,
+        1.0,
+        still,
+        Needs::All,
+        verdicts,
+    );
+    verdicts.contains(&Verdict::Touches) && verdicts.contains(&Verdict::Free)
+}
+
+/// Whether any of up to [`BARREN_DRAWS`] uniform configurations of arm
+/// `arm` parts two of its tied best in `sample` (level 0): one surely
+/// touches there and another is surely free. Stops at the first that does;
+/// poses only the tied, in `slices`, at most `poses` slices in all (one for
+/// each candidate path the selection judges: a point of each path).
+#[allow(clippy::too_many_arguments)]
+fn tie_parts<T: Scores, S: ModelSpace>(
+    space: &S,
+    robot: &Robot,
+    world: &ScreenedWorld<'_>,
+    factor: &Factor,
+    arm: usize,
+    sample: &[(usize, u8)],
+    q0: &JointVector,
+    still: Option<&Still>,
+    rng: &mut dyn Rng,
+    poses: usize,
+    (bounds, slices, verdicts): (&Bounds, &mut ArmSlices, &mut [Verdict; MAX_SAMPLE]),
+) -> bool {
+    slices.clear();
+    for &(index, _) in sample.iter().filter(|&&(_, level)| level == 0) {
+        if slices
+            .push(&Exact::<T>::slice(space, robot, factor, arm, index))
+            .is_err()
+        {
+            return true;
+        }
+    }
+    let verdicts = verdicts.get_mut(..slices.len()).unwrap_or_default();
+    let draws = (poses / slices.len().max(1)).min(BARREN_DRAWS);
+    (0..draws).any(|_| {
+        let q = random_goal(robot, arm, q0, rng);
+        disagree_at(bounds, world, arm, slices, &q, still, verdicts)
+    })
+}
+
+/// Whether two or more of `sample` (candidates and their levels) are the
+/// best (level 0).
+fn best_tied(sample: &[(usize, u8)]) -> bool {
+    sample.iter().filter(|&&(_, level)| level == 0).count() >= 2
 }
 
 /// `q0` with arm `arm`'s joints drawn uniformly within their limits.

@@ -592,3 +592,61 @@ fn tied_models_commute_when_they_differ_only_in_neighbouring_axial_modules() {
     );
     assert!(exact.ties_commute(&space, &robot), "a run of three");
 }
+
+/// Two identical rolls about their own link axis, next to each other:
+/// swapped, they pose every link where it was, so no contact can tell the
+/// truth from its twin.
+fn arm5_with_twin_rolls() -> Robot {
+    let modules: std::vec::Vec<crate::kinematics::Module> = [
+        (0.15, crate::kinematics::Axis::X),
+        (0.2, crate::kinematics::Axis::Z),
+        (0.2, crate::kinematics::Axis::Z),
+        (0.25, crate::kinematics::Axis::Y),
+        (0.3, crate::kinematics::Axis::X),
+    ]
+    .iter()
+    .map(|&(length, axis)| {
+        let mut module = testing::straight_module(length, 0.04, axis, 0.01);
+        module.joint.lower = -2.0;
+        module.joint.upper = 2.0;
+        module
+    })
+    .collect();
+    let arm = Arm {
+        mount: crate::geometry::Pose::translation(0.0, 0.0, 0.2),
+        first: 0,
+        len: 5,
+    };
+    Robot::new(&modules, &[arm], 1).unwrap()
+}
+
+#[test]
+fn a_true_twin_is_reported_indistinguishable_after_barren_patience_not_patience() {
+    let robot = arm5_with_twin_rolls();
+    let world = testing::arm4_world();
+    let space = OrderSpace::new(&robot).unwrap();
+    let truth = space.unrank(0).unwrap();
+    let slots = truth.slots();
+    let twin = Model::from_slots(&[slots[0], slots[2], slots[1], slots[3], slots[4]]).unwrap();
+    let defaults = ExactParams::DEFAULT;
+    assert!(
+        defaults.barren_patience < defaults.patience / 4,
+        "premise: {defaults:?}"
+    );
+    for seed in 1..=2 {
+        let outcome = run_order::<128>(&robot, &world, truth, seed);
+        assert_eq!(outcome.reason, StopReason::Indistinguishable, "seed {seed}");
+        assert!(
+            outcome.fittest == truth || outcome.fittest == twin,
+            "seed {seed}: {}",
+            outcome.fittest
+        );
+        // Every test of the barren streak moved the arm: at least that many,
+        // and far fewer than `patience` uninformative tests in a row.
+        assert!(
+            outcome.tests >= defaults.barren_patience && outcome.tests < defaults.patience,
+            "seed {seed}: {} tests",
+            outcome.tests
+        );
+    }
+}

@@ -33,6 +33,7 @@ pub(super) fn parameter_key(error: &Error) -> &'static str {
             Parameter::ExactCheckSpacing => "exact.check_spacing",
             Parameter::ExactAimedCheckSpacing => "exact.aimed_check_spacing",
             Parameter::ExactPatience => "exact.patience",
+            Parameter::ExactBarrenPatience => "exact.barren_patience",
             Parameter::ExactSampledAbove => "exact.sampled_above",
             Parameter::ExactSampleStart => "exact.sample_start",
         },
@@ -128,6 +129,9 @@ pub struct ExactSection {
     /// Uninformative tests in a row after which the remaining candidates
     /// are reported indistinguishable.
     pub patience: u32,
+    /// The same, for tests at which every open arm's best was tied and no
+    /// configuration aimed at parted the tie.
+    pub barren_patience: u32,
     /// An arm with more candidates than this is sampled.
     pub sampled_above: usize,
     /// Candidates of a sampled arm scored from the first test.
@@ -145,6 +149,7 @@ impl Default for ExactSection {
             check_spacing: d.check_spacing,
             aimed_check_spacing: d.aimed_check_spacing,
             patience: d.patience,
+            barren_patience: d.barren_patience,
             sampled_above: d.sampled_above,
             sample_start: d.sample_start,
         }
@@ -161,6 +166,7 @@ impl ExactSection {
             check_spacing: self.check_spacing,
             aimed_check_spacing: self.aimed_check_spacing,
             patience: self.patience,
+            barren_patience: self.barren_patience,
             sampled_above: self.sampled_above,
             sample_start: self.sample_start,
         }

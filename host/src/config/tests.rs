@@ -114,6 +114,14 @@ fn semantic_errors_name_the_key_and_what_was_expected() {
     assert_eq!(error.key, "exact.aimed_check_spacing");
     assert!(error.message.contains("positive number"), "{error}");
 
+    let error = load_error(
+        "barren",
+        &(shipped_problem() + "\n[exact]\nbarren_patience = 0\n"),
+        None,
+    );
+    assert_eq!(error.key, "exact.barren_patience");
+    assert!(error.message.contains("at least 1"), "{error}");
+
     let robot = EMBEDDED[3]
         .1
         .replace("start = [0.0, -0.55, 0.0, 0.75]", "start = [0.0, -0.55]");
