@@ -93,8 +93,11 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 /// selection (docs/embedded.md has the host's trials with these values).
 /// Motions aimed where the few candidates left disagree are checked at the
 /// common spacing, not the host's finer one: checked finely they took the
-/// order run's dearest selection from 38 M to 60 M instructions. The rest
-/// of the config's exact parameters are kept.
+/// order run's dearest selection from 38 M to 60 M instructions. A tie is
+/// not called barren (`barren_patience` is `patience`): a test draws one
+/// configuration for each candidate path it judges, 15 for a tie of two
+/// here, too few to tell that no configuration parts it. The rest of the
+/// config's exact parameters are kept.
 const TARGET_EXACT: TargetExact = TargetExact {
     proposals: 1,
     sample: 30,
@@ -286,6 +289,7 @@ fn identify<
     params.exact.proposals = request.proposals.unwrap_or(TARGET_EXACT.proposals);
     params.exact.sample = request.sample.unwrap_or(TARGET_EXACT.sample);
     params.exact.aimed_check_spacing = params.exact.check_spacing;
+    params.exact.barren_patience = params.exact.patience;
     if let Some(iterations) = request.iterations {
         params.max_iterations = iterations;
     }
