@@ -52,11 +52,11 @@
 //! that tells them apart ([`Exact::reposition`]); after `patience` tests
 //! in a row with no informative motion (when an arm's best is tied, one
 //! that changes the tie), the candidates left are [`Exact::stuck`]:
-//! indistinguishable by contact. Sooner, after `barren_patience` such tests,
-//! when at each of them every open arm's best was a tie of few candidates
-//! and none of up to 1,024 uniform configurations parted it (one pose of a
-//! tied candidate for each candidate path the test judged): twins that
-//! touch alike wherever they are posed.
+//! indistinguishable by contact. On a robot of one arm, sooner: after
+//! `barren_patience` such tests, when at each of them the arm's best was a
+//! tie of few candidates and none of up to 1,024 uniform configurations
+//! parted it (one pose of a tied candidate for each candidate path the
+//! test judged): twins that touch alike wherever they are posed.
 //!
 //! Memory: one byte per candidate of every arm (10,080 for the Baxter
 //! order problem, 2,916 for its axes), in a [`Scores`] store, plus which still
@@ -138,8 +138,8 @@ pub struct ExactParams {
     /// best tied: without one that changed the tie) after which the
     /// remaining candidates are reported indistinguishable.
     pub patience: u32,
-    /// The same, for tests in a row at which every open arm's best was a
-    /// tie of few candidates that none of up to 1,024 uniform
+    /// The same, on a robot of one arm, for tests in a row at which its best
+    /// was a tie of few candidates that none of up to 1,024 uniform
     /// configurations parted: candidates that touch alike wherever they are
     /// posed.
     pub barren_patience: u32,
@@ -913,8 +913,12 @@ impl<T: Scores> Exact<T> {
         let mut end_verdicts = [Verdict::Free; MAX_SAMPLE];
         let mut drawn = StillDraw::new();
         let mut still = None;
-        // Not looked for when it could not end a run before `patience`.
-        self.tie_may_part = self.params.barren_patience >= self.params.patience;
+        // Not looked for when it could not end a run before `patience`, nor
+        // on a robot of several arms: there another arm, moved, may part
+        // what no configuration of this one does (tri4 axes lost 3 of 20
+        // runs that way).
+        self.tie_may_part =
+            self.params.barren_patience >= self.params.patience || self.factors.len() > 1;
         for (turn, &arm) in open.iter().enumerate() {
             let Some(factor) = self.factors.get(arm) else {
                 continue;
