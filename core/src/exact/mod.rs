@@ -1037,9 +1037,9 @@ impl<T: Scores> Exact<T> {
             // parts (the slices are scratch from here on).
             if !self.tie_may_part {
                 self.tie_may_part = !(focused && best_tied(&sample))
-                    || tie_parts::<T, _>(
+                    || Self::tie_parts(
                         space,
-                        robot,
+                        &bounds,
                         &screened,
                         factor,
                         arm,
@@ -1048,7 +1048,8 @@ impl<T: Scores> Exact<T> {
                         still.as_ref(),
                         rng,
                         budget,
-                        (&bounds, &mut slices, &mut verdicts),
+                        &mut slices,
+                        &mut verdicts,
                     );
             }
             // The test chosen so far is this turn's, or one whose still
@@ -1084,6 +1085,44 @@ impl<T: Scores> Exact<T> {
         }
         best.gain = best.gain.max(0.0);
         best
+    }
+
+    /// Whether any of up to [`BARREN_DRAWS`] uniform configurations of arm
+    /// `arm` parts two of its tied best in `sample` (level 0): one surely
+    /// touches there and another is surely free. Stops at the first that
+    /// does; poses only the tied, in `slices`, at most `poses` slices in all
+    /// (one for each candidate path the selection judges: a point of each
+    /// path).
+    #[allow(clippy::too_many_arguments)]
+    fn tie_parts<S: ModelSpace>(
+        space: &S,
+        bounds: &Bounds,
+        world: &ScreenedWorld<'_>,
+        factor: &Factor,
+        arm: usize,
+        sample: &[(usize, u8)],
+        q0: &JointVector,
+        still: Option<&Still>,
+        rng: &mut dyn Rng,
+        poses: usize,
+        slices: &mut ArmSlices,
+        verdicts: &mut [Verdict],
+    ) -> bool {
+        slices.clear();
+        for &(index, _) in sample.iter().filter(|&&(_, level)| level == 0) {
+            if slices
+                .push(&Self::slice(space, bounds.robot, factor, arm, index))
+                .is_err()
+            {
+                return true;
+            }
+        }
+        let verdicts = verdicts.get_mut(..slices.len()).unwrap_or_default();
+        let draws = (poses / slices.len().max(1)).min(BARREN_DRAWS);
+        (0..draws).any(|_| {
+            let q = random_goal(bounds.robot, arm, q0, rng);
+            disagree_at(bounds, world, arm, slices, &q, still, verdicts)
+        })
     }
 
     /// The expected information of a motion about the candidates `sample`
@@ -1494,42 +1533,6 @@ fn disagree_at(
         verdicts,
     );
     verdicts.contains(&Verdict::Touches) && verdicts.contains(&Verdict::Free)
-}
-
-/// Whether any of up to [`BARREN_DRAWS`] uniform configurations of arm
-/// `arm` parts two of its tied best in `sample` (level 0): one surely
-/// touches there and another is surely free. Stops at the first that does;
-/// poses only the tied, in `slices`, at most `poses` slices in all (one for
-/// each candidate path the selection judges: a point of each path).
-#[allow(clippy::too_many_arguments)]
-fn tie_parts<T: Scores, S: ModelSpace>(
-    space: &S,
-    robot: &Robot,
-    world: &ScreenedWorld<'_>,
-    factor: &Factor,
-    arm: usize,
-    sample: &[(usize, u8)],
-    q0: &JointVector,
-    still: Option<&Still>,
-    rng: &mut dyn Rng,
-    poses: usize,
-    (bounds, slices, verdicts): (&Bounds, &mut ArmSlices, &mut [Verdict; MAX_SAMPLE]),
-) -> bool {
-    slices.clear();
-    for &(index, _) in sample.iter().filter(|&&(_, level)| level == 0) {
-        if slices
-            .push(&Exact::<T>::slice(space, robot, factor, arm, index))
-            .is_err()
-        {
-            return true;
-        }
-    }
-    let verdicts = verdicts.get_mut(..slices.len()).unwrap_or_default();
-    let draws = (poses / slices.len().max(1)).min(BARREN_DRAWS);
-    (0..draws).any(|_| {
-        let q = random_goal(robot, arm, q0, rng);
-        disagree_at(bounds, world, arm, slices, &q, still, verdicts)
-    })
 }
 
 /// Whether two or more of `sample` (candidates and their levels) are the
