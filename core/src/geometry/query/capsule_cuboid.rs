@@ -20,14 +20,7 @@ pub fn capsule_cuboid_exact(capsule: &Capsule, cuboid: &Cuboid) -> bool {
         return false;
     }
     let limit = capsule.radius.max(0.0) * capsule.radius.max(0.0);
-    let distance_squared = |p: &Point| {
-        p.coords
-            .iter()
-            .zip(h.iter())
-            .map(|(&pi, &hi)| (libm::fabsf(pi) - hi).max(0.0))
-            .map(|excess| excess * excess)
-            .sum::<Real>()
-    };
+    let distance_squared = |p: &Point| Cuboid::local_distance_squared_within(&h, p);
     if distance_squared(&a) <= limit {
         return true;
     }

@@ -51,7 +51,13 @@ impl Cuboid {
     /// Distance from a point given in the box frame to the solid box.
     #[inline]
     pub fn local_point_distance_squared(&self, p: &Point) -> Real {
-        let h = &self.half_extents;
+        Self::local_distance_squared_within(&self.half_extents, p)
+    }
+
+    /// The same for the box `[-h, h]` of the same frame, `h =
+    /// half_extents`: this one with its faces moved in or out.
+    #[inline]
+    pub fn local_distance_squared_within(h: &Vector, p: &Point) -> Real {
         let dx = (p.x.abs() - h.x).max(0.0);
         let dy = (p.y.abs() - h.y).max(0.0);
         let dz = (p.z.abs() - h.z).max(0.0);
