@@ -52,11 +52,12 @@
 //! that tells them apart ([`Exact::reposition`]); after `patience` tests
 //! in a row with no informative motion (when an arm's best is tied, one
 //! that changes the tie), the candidates left are [`Exact::stuck`]:
-//! indistinguishable by contact. On a robot of one arm, sooner: after
-//! `barren_patience` such tests, when at each of them the arm's best was a
-//! tie of few candidates and none of up to 1,024 uniform configurations
-//! parted it (one pose of a tied candidate for each candidate path the
-//! test judged): twins that touch alike wherever they are posed.
+//! indistinguishable by contact. Sooner, after `barren_patience` such
+//! tests for each arm of the robot, when at each of them every open arm's
+//! best was a tie of few candidates and none of up to 1,024 uniform
+//! configurations of the robot parted it (one pose of a tied candidate for
+//! each candidate path the test judged, the other arms held in their best
+//! models): twins that touch alike wherever they are posed.
 //!
 //! Memory: one byte per candidate of every arm (10,080 for the Baxter
 //! order problem, 2,916 for its axes), in a [`Scores`] store, plus which still
@@ -138,10 +139,10 @@ pub struct ExactParams {
     /// best tied: without one that changed the tie) after which the
     /// remaining candidates are reported indistinguishable.
     pub patience: u32,
-    /// The same, on a robot of one arm, for tests in a row at which its best
-    /// was a tie of few candidates that none of up to 1,024 uniform
-    /// configurations parted: candidates that touch alike wherever they are
-    /// posed.
+    /// The same, for each arm of the robot, for tests in a row at which
+    /// every open arm's best was a tie of few candidates that none of up to
+    /// 1,024 uniform configurations of the robot parted: candidates that
+    /// touch alike wherever they are posed.
     pub barren_patience: u32,
     /// An arm with more candidates than this is sampled (when the store
     /// keeps the tests made: only some of its candidates are scored).
@@ -570,10 +571,12 @@ impl<T: Scores> Exact<T> {
 
     /// Whether the last `patience` tests found no motion that tells the
     /// candidates that still matter apart, or the last `barren_patience`
-    /// found no configuration that parts the tied best: they are
-    /// indistinguishable by contact, within the contact margin.
+    /// for each arm found no configuration that parts the tied best: they
+    /// are indistinguishable by contact, within the contact margin.
     pub fn stuck(&self) -> bool {
-        self.uninformative >= self.params.patience || self.barren >= self.params.barren_patience
+        let arms = self.factors.len().max(1) as u32;
+        self.uninformative >= self.params.patience
+            || self.barren >= self.params.barren_patience.saturating_mul(arms)
     }
 
     /// Candidates still scored, over all arms.
@@ -836,7 +839,7 @@ impl<T: Scores> Exact<T> {
         robot: &Robot,
         world: &ScreenedWorld<'_>,
         q: &JointVector,
-        drawn: &StillDraw,
+        drawn: &[StillPick],
         still: &mut Option<Still>,
     ) {
         *still = None;
@@ -913,12 +916,10 @@ impl<T: Scores> Exact<T> {
         let mut end_verdicts = [Verdict::Free; MAX_SAMPLE];
         let mut drawn = StillDraw::new();
         let mut still = None;
-        // Not looked for when it could not end a run before `patience`, nor
-        // on a robot of several arms: there another arm, moved, may part
-        // what no configuration of this one does (tri4 axes lost 3 of 20
-        // runs that way).
+        // Not looked for when it could not end a run before `patience`.
+        let arms = self.factors.len().max(1) as u32;
         self.tie_may_part =
-            self.params.barren_patience >= self.params.patience || self.factors.len() > 1;
+            self.params.barren_patience.saturating_mul(arms) >= self.params.patience;
         for (turn, &arm) in open.iter().enumerate() {
             let Some(factor) = self.factors.get(arm) else {
                 continue;
@@ -1034,10 +1035,10 @@ impl<T: Scores> Exact<T> {
                 }
             }
             // Whether this arm's best is a tie of few that no configuration
-            // parts (the slices are scratch from here on).
+            // parts (the slices and the posed still arms are scratch from here on).
             if !self.tie_may_part {
                 self.tie_may_part = !(focused && best_tied(&sample))
-                    || Self::tie_parts(
+                    || self.tie_parts(
                         space,
                         &bounds,
                         &screened,
@@ -1045,11 +1046,11 @@ impl<T: Scores> Exact<T> {
                         arm,
                         &sample,
                         q0,
-                        still.as_ref(),
                         rng,
                         budget,
                         &mut slices,
                         &mut verdicts,
+                        &mut still,
                     );
             }
             // The test chosen so far is this turn's, or one whose still
@@ -1087,14 +1088,16 @@ impl<T: Scores> Exact<T> {
         best
     }
 
-    /// Whether any of up to [`BARREN_DRAWS`] uniform configurations of arm
-    /// `arm` parts two of its tied best in `sample` (level 0): one surely
-    /// touches there and another is surely free. Stops at the first that
-    /// does; poses only the tied, in `slices`, at most `poses` slices in all
-    /// (one for each candidate path the selection judges: a point of each
-    /// path).
+    /// Whether any of up to [`BARREN_DRAWS`] uniform configurations of the
+    /// robot parts two of arm `arm`'s tied best in `sample` (level 0): one
+    /// surely touches there and another is surely free, the other arms held
+    /// there in their best models. Stops at the first that does; poses only
+    /// the tied, in `slices`, at most `poses` slices in all (one for each
+    /// candidate path the selection judges: a point of each path); the
+    /// other arms into `held`.
     #[allow(clippy::too_many_arguments)]
     fn tie_parts<S: ModelSpace>(
+        &self,
         space: &S,
         bounds: &Bounds,
         world: &ScreenedWorld<'_>,
@@ -1102,11 +1105,11 @@ impl<T: Scores> Exact<T> {
         arm: usize,
         sample: &[(usize, u8)],
         q0: &JointVector,
-        still: Option<&Still>,
         rng: &mut dyn Rng,
         poses: usize,
         slices: &mut ArmSlices,
         verdicts: &mut [Verdict],
+        held: &mut Option<Still>,
     ) -> bool {
         slices.clear();
         for &(index, _) in sample.iter().filter(|&&(_, level)| level == 0) {
@@ -1117,11 +1120,21 @@ impl<T: Scores> Exact<T> {
                 return true;
             }
         }
+        let others: heapless::Vec<StillPick, MAX_ARMS> = (self.factors.iter().enumerate())
+            .filter(|&(a, _)| a != arm)
+            .map(|(a, other)| StillPick {
+                index: other.best_index,
+                arm: a as u8,
+                level: 0,
+            })
+            .collect();
         let verdicts = verdicts.get_mut(..slices.len()).unwrap_or_default();
         let draws = (poses / slices.len().max(1)).min(BARREN_DRAWS);
         (0..draws).any(|_| {
-            let q = random_goal(bounds.robot, arm, q0, rng);
-            disagree_at(bounds, world, arm, slices, &q, still, verdicts)
+            let mut q = *q0;
+            within_limits(rng, bounds.robot, 0..bounds.robot.module_count(), &mut q);
+            self.pose_still(space, bounds.robot, world, &q, &others, held);
+            disagree_at(bounds, world, arm, slices, &q, held.as_ref(), verdicts)
         })
     }
 

@@ -650,3 +650,55 @@ fn a_true_twin_is_reported_indistinguishable_after_barren_patience_not_patience(
         );
     }
 }
+
+#[test]
+fn a_true_twin_beside_another_arm_is_reported_indistinguishable_after_barren_patience_for_each_arm()
+{
+    // arm5_with_twin_rolls, and an arm of three distinct modules beyond its
+    // reach: the twin rolls of the first arm are parted by no configuration
+    // of the robot, wherever the second arm is held.
+    let first = arm5_with_twin_rolls();
+    let mut modules: std::vec::Vec<crate::kinematics::Module> = first.modules().to_vec();
+    for (length, axis) in [
+        (0.2, crate::kinematics::Axis::X),
+        (0.25, crate::kinematics::Axis::Y),
+        (0.15, crate::kinematics::Axis::X),
+    ] {
+        let mut module = testing::straight_module(length, 0.04, axis, 0.01);
+        module.joint.lower = -2.0;
+        module.joint.upper = 2.0;
+        modules.push(module);
+    }
+    let arms = [
+        first.arms()[0],
+        Arm {
+            mount: crate::geometry::Pose::translation(-1.5, 1.5, 0.2),
+            first: 5,
+            len: 3,
+        },
+    ];
+    let robot = Robot::new(&modules, &arms, 1).unwrap();
+    let world = testing::arm4_world();
+    let space = OrderSpace::new(&robot).unwrap();
+    let truth = space.unrank(0).unwrap();
+    let slots = truth.slots();
+    let mut twin_slots = slots.to_vec();
+    twin_slots.swap(1, 2);
+    let twin = Model::from_slots(&twin_slots).unwrap();
+    let defaults = ExactParams::DEFAULT;
+    for seed in 1..=2 {
+        let outcome = run_order::<128>(&robot, &world, truth, seed);
+        assert_eq!(outcome.reason, StopReason::Indistinguishable, "seed {seed}");
+        assert!(
+            outcome.fittest == truth || outcome.fittest == twin,
+            "seed {seed}: {}",
+            outcome.fittest
+        );
+        // A barren streak of `barren_patience` for each of the two arms.
+        assert!(
+            outcome.tests >= 2 * defaults.barren_patience && outcome.tests < defaults.patience,
+            "seed {seed}: {} tests",
+            outcome.tests
+        );
+    }
+}

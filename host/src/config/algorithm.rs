@@ -129,8 +129,8 @@ pub struct ExactSection {
     /// Uninformative tests in a row after which the remaining candidates
     /// are reported indistinguishable.
     pub patience: u32,
-    /// The same, for tests at which every open arm's best was tied and no
-    /// configuration aimed at parted the tie.
+    /// The same, for each arm of the robot, for tests at which every open
+    /// arm's best was tied and no configuration drawn parted the tie.
     pub barren_patience: u32,
     /// An arm with more candidates than this is sampled.
     pub sampled_above: usize,
