@@ -596,6 +596,17 @@ fn tied_models_commute_when_they_differ_only_in_neighbouring_axial_modules() {
 /// Two identical rolls about their own link axis, next to each other:
 /// swapped, they pose every link where it was, so no contact can tell the
 /// truth from its twin.
+/// A straight module of `length` about `axis`, its joint within ±2 rad.
+fn straight_module_within_two(
+    length: f32,
+    axis: crate::kinematics::Axis,
+) -> crate::kinematics::Module {
+    let mut module = testing::straight_module(length, 0.04, axis, 0.01);
+    module.joint.lower = -2.0;
+    module.joint.upper = 2.0;
+    module
+}
+
 fn arm5_with_twin_rolls() -> Robot {
     let modules: std::vec::Vec<crate::kinematics::Module> = [
         (0.15, crate::kinematics::Axis::X),
@@ -605,12 +616,7 @@ fn arm5_with_twin_rolls() -> Robot {
         (0.3, crate::kinematics::Axis::X),
     ]
     .iter()
-    .map(|&(length, axis)| {
-        let mut module = testing::straight_module(length, 0.04, axis, 0.01);
-        module.joint.lower = -2.0;
-        module.joint.upper = 2.0;
-        module
-    })
+    .map(|&(length, axis)| straight_module_within_two(length, axis))
     .collect();
     let arm = Arm {
         mount: crate::geometry::Pose::translation(0.0, 0.0, 0.2),
@@ -620,10 +626,30 @@ fn arm5_with_twin_rolls() -> Robot {
     Robot::new(&modules, &[arm], 1).unwrap()
 }
 
+/// Runs seeds 1 and 2 on `robot` with `truth`, and checks that each ends
+/// indistinguishable at `truth` or `twin`, after at least `least` tests
+/// and fewer than `patience`.
+fn assert_ends_at_the_twins(robot: &Robot, truth: Model, twin: Model, least: u32) {
+    let world = testing::arm4_world();
+    for seed in 1..=2 {
+        let outcome = run_order::<128>(robot, &world, truth, seed);
+        assert_eq!(outcome.reason, StopReason::Indistinguishable, "seed {seed}");
+        assert!(
+            outcome.fittest == truth || outcome.fittest == twin,
+            "seed {seed}: {}",
+            outcome.fittest
+        );
+        assert!(
+            outcome.tests >= least && outcome.tests < ExactParams::DEFAULT.patience,
+            "seed {seed}: {} tests",
+            outcome.tests
+        );
+    }
+}
+
 #[test]
 fn a_true_twin_is_reported_indistinguishable_after_barren_patience_not_patience() {
     let robot = arm5_with_twin_rolls();
-    let world = testing::arm4_world();
     let space = OrderSpace::new(&robot).unwrap();
     let truth = space.unrank(0).unwrap();
     let slots = truth.slots();
@@ -633,22 +659,9 @@ fn a_true_twin_is_reported_indistinguishable_after_barren_patience_not_patience(
         defaults.barren_patience < defaults.patience / 4,
         "premise: {defaults:?}"
     );
-    for seed in 1..=2 {
-        let outcome = run_order::<128>(&robot, &world, truth, seed);
-        assert_eq!(outcome.reason, StopReason::Indistinguishable, "seed {seed}");
-        assert!(
-            outcome.fittest == truth || outcome.fittest == twin,
-            "seed {seed}: {}",
-            outcome.fittest
-        );
-        // Every test of the barren streak moved the arm: at least that many,
-        // and far fewer than `patience` uninformative tests in a row.
-        assert!(
-            outcome.tests >= defaults.barren_patience && outcome.tests < defaults.patience,
-            "seed {seed}: {} tests",
-            outcome.tests
-        );
-    }
+    // Every test of the barren streak moved the arm: at least that many,
+    // and far fewer than `patience` uninformative tests in a row.
+    assert_ends_at_the_twins(&robot, truth, twin, defaults.barren_patience);
 }
 
 #[test]
@@ -664,10 +677,7 @@ fn a_true_twin_beside_another_arm_is_reported_indistinguishable_after_barren_pat
         (0.25, crate::kinematics::Axis::Y),
         (0.15, crate::kinematics::Axis::X),
     ] {
-        let mut module = testing::straight_module(length, 0.04, axis, 0.01);
-        module.joint.lower = -2.0;
-        module.joint.upper = 2.0;
-        modules.push(module);
+        modules.push(straight_module_within_two(length, axis));
     }
     let arms = [
         first.arms()[0],
@@ -678,27 +688,16 @@ fn a_true_twin_beside_another_arm_is_reported_indistinguishable_after_barren_pat
         },
     ];
     let robot = Robot::new(&modules, &arms, 1).unwrap();
-    let world = testing::arm4_world();
     let space = OrderSpace::new(&robot).unwrap();
     let truth = space.unrank(0).unwrap();
-    let slots = truth.slots();
-    let mut twin_slots = slots.to_vec();
+    let mut twin_slots = truth.slots().to_vec();
     twin_slots.swap(1, 2);
     let twin = Model::from_slots(&twin_slots).unwrap();
-    let defaults = ExactParams::DEFAULT;
-    for seed in 1..=2 {
-        let outcome = run_order::<128>(&robot, &world, truth, seed);
-        assert_eq!(outcome.reason, StopReason::Indistinguishable, "seed {seed}");
-        assert!(
-            outcome.fittest == truth || outcome.fittest == twin,
-            "seed {seed}: {}",
-            outcome.fittest
-        );
-        // A barren streak of `barren_patience` for each of the two arms.
-        assert!(
-            outcome.tests >= 2 * defaults.barren_patience && outcome.tests < defaults.patience,
-            "seed {seed}: {} tests",
-            outcome.tests
-        );
-    }
+    // A barren streak of `barren_patience` for each of the two arms.
+    assert_ends_at_the_twins(
+        &robot,
+        truth,
+        twin,
+        2 * ExactParams::DEFAULT.barren_patience,
+    );
 }
