@@ -574,9 +574,13 @@ impl<T: Scores> Exact<T> {
     /// for each arm found no configuration that parts the tied best: they
     /// are indistinguishable by contact, within the contact margin.
     pub fn stuck(&self) -> bool {
+        self.uninformative >= self.params.patience || self.barren >= self.barren_streak()
+    }
+
+    /// Barren tests in a row that end a run: `barren_patience` for each arm.
+    fn barren_streak(&self) -> u32 {
         let arms = self.factors.len().max(1) as u32;
-        self.uninformative >= self.params.patience
-            || self.barren >= self.params.barren_patience.saturating_mul(arms)
+        self.params.barren_patience.saturating_mul(arms)
     }
 
     /// Candidates still scored, over all arms.
@@ -917,9 +921,7 @@ impl<T: Scores> Exact<T> {
         let mut drawn = StillDraw::new();
         let mut still = None;
         // Not looked for when it could not end a run before `patience`.
-        let arms = self.factors.len().max(1) as u32;
-        self.tie_may_part =
-            self.params.barren_patience.saturating_mul(arms) >= self.params.patience;
+        self.tie_may_part = self.barren_streak() >= self.params.patience;
         for (turn, &arm) in open.iter().enumerate() {
             let Some(factor) = self.factors.get(arm) else {
                 continue;
