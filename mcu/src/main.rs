@@ -15,8 +15,9 @@
 //! exact one with the confident rule, as `simulate` does by default.
 //!
 //! The report is one line of `key=value` words (see `tests/mcu.sh`); a
-//! failure prints `error=...`, a panic `panic=...`, and both exit with
-//! failure.
+//! failure prints `error=...`, a panic `panic=FILE:LINE` (its location
+//! only: formatting its message linked 3.2 KB of flash), and both exit
+//! with failure.
 #![no_std]
 #![no_main]
 
@@ -606,7 +607,10 @@ fn print_model(model: &Model) {
 
 #[panic_handler]
 fn panic(info: &core::panic::PanicInfo) -> ! {
-    hprintln!("bodyschema-mcu: panic={}", info);
+    match info.location() {
+        Some(at) => hprintln!("bodyschema-mcu: panic={}:{}", at.file(), at.line()),
+        None => hprintln!("bodyschema-mcu: panic"),
+    }
     debug::exit(debug::EXIT_FAILURE);
     loop {
         cortex_m::asm::wfi();
