@@ -37,7 +37,9 @@
 use crate::capacity::{MAX_ARMS, MAX_CAPSULES, MAX_MODULES};
 use crate::collision::{ScreenedWorld, capsules_touch, capsules_touch_within, model_collides};
 use crate::geometry::{Pose, Real, Vector};
-use crate::kinematics::{Arm, JointMotions, Model, PosedCapsule, PosedRobot, Robot, Slot};
+use crate::kinematics::{
+    Arm, JointKind, JointMotions, Model, PosedCapsule, PosedRobot, Robot, Slot,
+};
 use crate::world::World;
 
 /// The slots of `model` on `arm`, as [`crate::kinematics::pose_robot`] takes
@@ -139,12 +141,59 @@ pub(crate) struct ArmStack {
     margin: Option<Real>,
     /// How that margin is graded along the arm.
     graded: Option<GradedMargin>,
-    /// `levers[p]`: how far joint `p` is from the arm's first joint at
-    /// most (the link offsets before it); with `graded` only.
-    levers: [f32; MAX_MODULES + 1],
-    /// `variances[p]`: the sum of the squared errors of the joints before
-    /// position `p`; with `graded` only.
-    variances: [f32; MAX_MODULES + 1],
+    /// `before[p]`: sums over the joints before position `p`; with
+    /// `graded` only.
+    before: [JointsBefore; MAX_MODULES + 1],
+    /// The farthest a link posed since the stack was made may move between
+    /// checked points; with `graded` only.
+    pub(crate) largest_move: f32,
+}
+
+/// Sums over the joints before a position of an arm, for a graded margin,
+/// and the growth they give its capsules.
+#[derive(Clone, Copy, Debug, Default)]
+struct JointsBefore {
+    /// How far the position's joint is from the arm's first joint at most
+    /// (the link offsets before it).
+    lever: f32,
+    /// The squared accuracies.
+    variance: f32,
+    /// The half steps of the revolute joints, and each times its joint's
+    /// lever less the half steps of the prismatic joints.
+    turns: f32,
+    lever_turns: f32,
+    /// How much more than posed the capsules of the position are grown
+    /// against the world (with a grown margin; set as they are posed).
+    world_growth: f32,
+}
+
+impl JointsBefore {
+    /// The sums with joint `self.lever` away added: accuracy `accuracy`,
+    /// half step `step`, its link offset to the next `offset`.
+    fn then(&self, accuracy: f32, step: f32, kind: JointKind, offset: f32) -> Self {
+        let mut next = *self;
+        next.lever += offset;
+        next.variance += accuracy * accuracy;
+        match kind {
+            JointKind::Revolute => {
+                next.turns += step;
+                next.lever_turns += self.lever * step;
+            }
+            JointKind::Prismatic => next.lever_turns -= step,
+        }
+        next
+    }
+
+    /// How far a point `lever` from the arm's first joint, on a link moved
+    /// by the joints from `self` up to `to`, moves when each of them moves
+    /// by its half step at most: each revolute joint turns it about an axis
+    /// no farther than `lever` less the joint's own lever, each prismatic
+    /// one shifts it by its step.
+    fn sweep(&self, to: &JointsBefore, lever: f32) -> f32 {
+        let turns = to.turns - self.turns;
+        let lever_turns = to.lever_turns - self.lever_turns;
+        (lever * turns - lever_turns).max(0.0)
+    }
 }
 
 impl ArmStack {
@@ -157,8 +206,8 @@ impl ArmStack {
             touched: None,
             margin: None,
             graded: None,
-            levers: [0.0; MAX_MODULES + 1],
-            variances: [0.0; MAX_MODULES + 1],
+            before: [JointsBefore::default(); MAX_MODULES + 1],
+            largest_move: 0.0,
         }
     }
 
@@ -171,6 +220,22 @@ impl ArmStack {
             graded: Some(graded),
             ..ArmStack::new()
         }
+    }
+
+    /// Poses with `graded` from the next reset on.
+    pub(crate) fn regrade(&mut self, graded: GradedMargin) {
+        self.margin = Some(graded.margin);
+        self.graded = Some(graded);
+    }
+
+    /// How much more than posed the capsules of position `position`, just
+    /// posed, are grown against the world: how far they may move between
+    /// checked points and their pose's error beyond the margin they were
+    /// posed with. Zero unless the margin is graded and grows them.
+    pub(crate) fn world_growth(&self, position: usize) -> f32 {
+        self.before
+            .get(position)
+            .map_or(0.0, |own| own.world_growth)
     }
 
     pub(crate) fn reset(&mut self, mount: Pose) {
@@ -237,27 +302,20 @@ impl ArmStack {
                     .map_or(0, |a| a.positions().start);
                 let joint = robot.joint_index(first + position, slot);
                 frame *= motions.motion(joint, slot.axis);
-                // How far the link reaches from its joint (graded margins only).
+                // How far the link's segments reach from its joint (graded
+                // margins only).
                 let mut extent = 0.0;
                 if GRADED && let Some(graded) = &self.graded {
-                    extent = module
-                        .link
-                        .capsules
-                        .iter()
-                        .map(|c| {
-                            c.a.coords.norm().max(c.b.coords.norm())
-                                + (c.radius + graded.margin).max(0.0)
-                        })
-                        .fold(0.0f32, f32::max);
-                    let accuracy = robot.module(joint).map_or(0.0, |m| m.joint.accuracy);
+                    extent = module.link.extent();
+                    let (accuracy, kind) =
+                        robot.module(joint).map_or((0.0, JointKind::Revolute), |m| {
+                            (m.joint.accuracy, m.joint.kind)
+                        });
                     let step = graded.half_steps.get(joint).copied().unwrap_or(0.0);
-                    let lever = self.levers.get(position).copied().unwrap_or(0.0);
-                    let variance = self.variances.get(position).copied().unwrap_or(0.0);
-                    if let Some(next) = self.levers.get_mut(position + 1) {
-                        *next = lever + module.link.to_next.translation.vector.norm();
-                    }
-                    if let Some(next) = self.variances.get_mut(position + 1) {
-                        *next = variance + accuracy * accuracy + step * step;
+                    let offset = module.link.to_next.translation.vector.norm();
+                    let before = self.before.get(position).copied().unwrap_or_default();
+                    if let Some(next) = self.before.get_mut(position + 1) {
+                        *next = before.then(accuracy, step, kind, offset);
                     }
                 }
                 // Positions more than `skip` back: the pairs `collides` tests.
@@ -266,8 +324,28 @@ impl ArmStack {
                 } else {
                     0
                 };
+                // The most the graded margin adds to the radii of a pair
+                // with this position: grown, with the earliest, as fewer
+                // joints lie between later ones; shrunk, the whole margin.
+                let widest_pair = match self.graded {
+                    Some(graded) if GRADED => graded
+                        .pair_change(self, 0, position, extent)
+                        .max(2.0 * (-graded.margin).max(0.0)),
+                    _ => 0.0,
+                };
                 let world_change = match self.graded {
-                    Some(graded) if GRADED => Some(graded.world_change(self, position, extent)),
+                    Some(graded) if GRADED => {
+                        let (change, moved) = graded.world_change(self, position, extent);
+                        self.largest_move = self.largest_move.max(moved);
+                        if let Some(own) = self.before.get_mut(position) {
+                            own.world_growth = if graded.margin > 0.0 {
+                                change.max(0.0)
+                            } else {
+                                0.0
+                            };
+                        }
+                        Some(change)
+                    }
                     _ => None,
                 };
                 for capsule in &module.link.capsules {
@@ -294,11 +372,9 @@ impl ArmStack {
                     };
                     let touches_earlier = |a: &PosedCapsule| match &self.graded {
                         Some(graded) if GRADED => {
-                            // The graded margin adds at most twice a negative
-                            // margin to the radii: spheres apart by more do
-                            // not touch, and their margin is not needed.
-                            let widest = 2.0 * (-graded.margin).max(0.0);
-                            let reach = a.bound.radius + posed.bound.radius + widest;
+                            // Spheres apart by more than what the graded
+                            // margin adds to the radii at most do not touch.
+                            let reach = a.bound.radius + posed.bound.radius + widest_pair;
                             if nalgebra::distance_squared(&a.bound.center, &posed.bound.center)
                                 > reach * reach
                             {
@@ -337,16 +413,22 @@ impl ArmStack {
 }
 
 /// How a prediction's margin is graded along an arm. The robot's capsules
-/// were grown by `margin` (shrunk for a negative one), which is meant for
-/// the link farthest out; a link's pose error grows with the joints it
-/// depends on and with its distance from them. Each joint's error is the
-/// root sum of squares of its accuracy and of half its step between two
-/// checked points of the path (`half_steps`, by joint index). The link at
-/// position `p` meets the world with `0.5 · lever · error` (lever: from the
-/// arm's first joint to the link's farthest point; error: of joints
-/// `0..=p`), and two links `i < j` of the arm meet each other with
-/// `lever · error` (from joint `i + 1` to link `j`; joints `i + 1..=j`):
-/// each at most what their grown capsules give.
+/// were posed grown by `margin` (shrunk for a negative one); each is then
+/// tested grown by exactly the error of its pose, which grows with the
+/// joints it depends on and with its distance from them, or shrunk by the
+/// encoders' part of it, but no more than `margin`. Two errors add up.
+/// Between two checked points of the path each joint moves by at most half
+/// its step (`half_steps`, by joint index; zero for a shrunk check, whose
+/// contacts at checked points are sure): a point of a segment moves by at
+/// most the sum, over the joints that move it, of that half step times its
+/// distance from the joint (the link offsets between them and the
+/// segment's extent), or the half step itself for a prismatic joint. The
+/// encoders err by their accuracy: the link at position `p` meets the
+/// world with `0.5 · lever · error` (lever: from the arm's first joint to
+/// the link's farthest point; error: the root sum of squares of the
+/// accuracies of joints `0..=p`), and two links `i < j` of the arm meet
+/// each other with `lever · error` (from joint `i + 1` to link `j`; joints
+/// `i + 1..=j`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct GradedMargin {
     pub(crate) margin: f32,
@@ -354,39 +436,47 @@ pub(crate) struct GradedMargin {
 }
 
 impl GradedMargin {
-    fn sign(&self) -> f32 {
-        if self.margin < 0.0 { -1.0 } else { 1.0 }
-    }
-
     /// What to add to the radius of the capsule of position `position`,
-    /// whose farthest point is `extent` from its joint, against the world.
-    fn world_change(&self, stack: &ArmStack, position: usize, extent: f32) -> f32 {
-        let lever = stack.levers.get(position).copied().unwrap_or(0.0) + extent;
-        let variance = stack.variances.get(position + 1).copied().unwrap_or(0.0);
-        let own = 0.5 * lever * libm::sqrtf(variance.max(0.0));
-        let whole = libm::fabsf(self.margin);
-        (own.min(whole) - whole) * self.sign()
+    /// whose segment reaches `extent` from its joint, against the world;
+    /// and how far that segment may move between checked points.
+    fn world_change(&self, stack: &ArmStack, position: usize, extent: f32) -> (f32, f32) {
+        let first = JointsBefore::default();
+        let own = stack.before.get(position).copied().unwrap_or_default();
+        let to = stack.before.get(position + 1).copied().unwrap_or_default();
+        let lever = own.lever + extent;
+        let encoders = 0.5 * lever * libm::sqrtf(to.variance.max(0.0));
+        let moved = first.sweep(&to, lever);
+        (self.change(moved + encoders, 1.0), moved)
     }
 
     /// What to add to the sum of the radii of capsules of positions
     /// `earlier` and `later` (`extent` as above, of the later).
     fn pair_change(&self, stack: &ArmStack, earlier: usize, later: usize, extent: f32) -> f32 {
-        let from = earlier + 1;
-        let lever = stack.levers.get(later).copied().unwrap_or(0.0)
-            - stack.levers.get(from).copied().unwrap_or(0.0)
-            + extent;
-        let variance = stack.variances.get(later + 1).copied().unwrap_or(0.0)
-            - stack.variances.get(from).copied().unwrap_or(0.0);
-        let between = lever.max(0.0) * libm::sqrtf(variance.max(0.0));
-        let whole = 2.0 * libm::fabsf(self.margin);
-        (between.min(whole) - whole) * self.sign()
+        let from = stack.before.get(earlier + 1).copied().unwrap_or_default();
+        let own = stack.before.get(later).copied().unwrap_or_default();
+        let to = stack.before.get(later + 1).copied().unwrap_or_default();
+        let lever = own.lever + extent;
+        let encoders =
+            (lever - from.lever).max(0.0) * libm::sqrtf((to.variance - from.variance).max(0.0));
+        self.change(from.sweep(&to, lever) + encoders, 2.0)
+    }
+
+    /// The change that grows by `error` capsules grown by `share` times the
+    /// margin, or shrinks them by `error` but no more than that.
+    fn change(&self, error: f32, share: f32) -> f32 {
+        let whole = share * libm::fabsf(self.margin);
+        if self.margin < 0.0 {
+            whole - error.min(whole)
+        } else {
+            error - whole
+        }
     }
 }
 
 /// `capsule` with `change` added to its radius and to its bounding
 /// sphere's. The radius may go below zero: the segment must then reach that
 /// deep into an obstacle (see [`crate::geometry::query`]).
-fn with_radius_change(capsule: &PosedCapsule, change: Real) -> PosedCapsule {
+pub(crate) fn with_radius_change(capsule: &PosedCapsule, change: Real) -> PosedCapsule {
     let mut changed = *capsule;
     changed.capsule.radius += change;
     changed.bound.radius += change;

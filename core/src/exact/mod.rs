@@ -27,19 +27,25 @@
 //! candidates, and the one with the largest expected information gain
 //! about them, discounted by the weight of uncertain candidates, is made.
 //! Paths are checked at points no more than `check_spacing` apart in every
-//! joint. A verdict counts only when it holds with every capsule grown and
-//! shrunk by a contact margin; between the two, a candidate is uncertain:
-//! a test the truth would only graze never counts against it. The margin
-//! is graded along the arm (`GradedMargin` in `predict`): a link
-//! meets the world with half its distance from the arm's first joint
-//! times the error of the joints before it, and two links of the arm meet
-//! each other with the error of the joints between them over the lever
-//! between them (each joint's error: its accuracy and half its step
-//! between checked points), never more than the arm's contact margin: half
-//! its reach times the larger of the encoders' combined accuracy and half
-//! the check spacing (2.2 cm on Baxter). A link pair that stays within the
-//! whole margin of each other would leave its candidates uncertain for
-//! every motion. Each motion's gain is discounted by the share of
+//! joint, the start among them, each capsule grown by how far its segment
+//! may move between two of them (each joint that moves it: half its step
+//! times its distance from the segment's farthest point) and by its pose's
+//! error from the encoders: a candidate clear there, and clear of the
+//! likely candidates of the other arms by as much, is surely free. One
+//! that touches at a point is checked again around it, at points close
+//! enough that no link moves more between them than half the arm's reach
+//! times half the spacing (2.2 cm on Baxter). A candidate surely touches
+//! where its capsules, shrunk by the encoders' error, touch at a checked
+//! point; between the two it is uncertain: a test the truth would only
+//! graze never counts against it. The encoders' error is graded along the
+//! arm (`GradedMargin` in `predict`): a link meets the world with half its
+//! distance from the arm's first joint times the combined accuracy of the
+//! joints before it, and two links of the arm meet each other with the
+//! accuracy of the joints between them over the lever between them;
+//! shrunk, never more than the arm's contact margin, half its reach times
+//! the larger of the encoders' combined accuracy and half the check
+//! spacing. A link pair that stays within the whole margin of each other
+//! would leave its candidates uncertain for every motion. Each motion's gain is discounted by the share of
 //! candidates it leaves within a margin of something at its end, from
 //! where no motion could test them. When few candidates are left, half
 //! the proposals aim at configurations where they disagree, and their
@@ -77,8 +83,9 @@
 use crate::capacity::{MAX_ARMS, MAX_CAPSULES, MAX_MODULES};
 use crate::collision::ScreenedWorld;
 use crate::collision::{capsules_touch, capsules_touch_within};
+use crate::geometry::Pose;
 use crate::kinematics::{Arm, JointMotions, JointVector, Model, PosedCapsule, Robot, Slot};
-use crate::predict::{ArmStack, GradedMargin, Reach};
+use crate::predict::{ArmStack, GradedMargin, Reach, with_radius_change};
 use crate::random::{below, uniform, within_limits};
 use crate::space::ModelSpace;
 use crate::world::World;
@@ -324,23 +331,26 @@ impl Still {
     /// arm) may touch weigh at least [`NEAR_SHARE`] of them all: those whose
     /// capsules touch them, or, for those not pooled, whose box does.
     ///
-    /// Capsule pairs whose boxes are apart are not tested: their bounding
-    /// spheres do not overlap (see [`Reach`]), so they do not touch.
-    fn near(&self, capsules: &[PosedCapsule]) -> bool {
-        let reach = Reach::of(capsules);
+    /// Each moving capsule is grown by `growth` of it: how far its link
+    /// may move from where it was posed. Capsule pairs whose boxes are
+    /// apart are not tested: their bounding spheres do not overlap (see
+    /// [`Reach`]), so they do not touch.
+    fn near(&self, capsules: &[PosedCapsule], growth: impl Fn(&PosedCapsule) -> f32) -> bool {
+        // The box of each moving capsule (a slice of an arm holds at most
+        // MAX_CAPSULES), and of them all.
+        let mut each_reach: heapless::Vec<Reach, MAX_CAPSULES> = heapless::Vec::new();
+        let mut reach = Reach::of(&[]);
+        for capsule in capsules {
+            let one = Reach::of(core::slice::from_ref(&with_radius_change(
+                capsule,
+                growth(capsule),
+            )));
+            reach = reach.union(&one);
+            // Full: the capsules beyond are tested against every held one.
+            let _ = each_reach.push(one);
+        }
         if reach.apart(&self.around) {
             return false;
-        }
-        // The box of each moving capsule (a slice of an arm holds at most
-        // MAX_CAPSULES; any beyond are tested against every held one).
-        let mut each_reach: heapless::Vec<Reach, MAX_CAPSULES> = heapless::Vec::new();
-        for capsule in capsules {
-            if each_reach
-                .push(Reach::of(core::slice::from_ref(capsule)))
-                .is_err()
-            {
-                break;
-            }
         }
         let mut within = 0.0f32;
         for candidate in &self.each {
@@ -352,10 +362,14 @@ impl Still {
                     let (start, len) = (usize::from(start), usize::from(len));
                     let held = self.capsules.get(start..start + len).unwrap_or_default();
                     capsules.iter().enumerate().any(|(i, moving)| {
-                        each_reach
+                        if each_reach
                             .get(i)
-                            .is_none_or(|reach| !reach.apart(&candidate.reach))
-                            && held.iter().any(|held| capsules_touch(moving, held))
+                            .is_some_and(|reach| reach.apart(&candidate.reach))
+                        {
+                            return false;
+                        }
+                        let moving = with_radius_change(moving, growth(moving));
+                        held.iter().any(|held| capsules_touch(&moving, held))
                     })
                 }
                 None => true,
@@ -1618,6 +1632,12 @@ fn predict_path(
         .zip(target.as_slice())
         .map(|(a, b)| libm::fabsf(a - b))
         .fold(0.0f32, f32::max);
+    // At points `spacing` apart in every joint, each capsule grown by how
+    // far it may move between them: the slices clear there are free. Those
+    // that touch at a point are checked again around it, at points close
+    // enough that no link moves more between them than the margin the
+    // spacing gives the arm's farthest link (half its reach times half the
+    // spacing).
     let points = (libm::ceilf(largest / spacing) as usize).clamp(1, MAX_CHECKS);
     let path = Path {
         robot: bounds.robot,
@@ -1628,32 +1648,22 @@ fn predict_path(
         q0,
         target,
         points,
+        fine_move: 0.25 * bounds.robot.arm_reach(arm) * spacing,
     };
     let mut grown = [Contact::Clear; MAX_SAMPLE];
     let grown = grown.get_mut(..slices.len()).unwrap_or_default();
-    let mut half_steps = [0.0f32; MAX_MODULES];
-    for ((half, a), b) in half_steps
-        .iter_mut()
-        .zip(q0.as_slice())
-        .zip(target.as_slice())
-    {
-        *half = 0.5 * libm::fabsf(b - a) / points as f32;
-    }
-    let graded = |margin| GradedMargin { margin, half_steps };
-    path.sweep(graded(bounds.margin), Near(still), grown);
-    // Shrunk, the slices that touch grown, and those near a still arm's
-    // identified model: touching it counts as touching the world.
+    path.sweep(bounds.margin, Near(still), grown);
     let mut shrunk = [Contact::Skip; MAX_SAMPLE];
     let shrunk = shrunk.get_mut(..slices.len()).unwrap_or_default();
-    if needs == Needs::All {
-        let known = still.filter(|s| s.each.iter().any(|c| c.known));
-        for (s, g) in shrunk.iter_mut().zip(grown.iter()) {
-            if *g == Contact::Touches || (*g == Contact::Near && known.is_some()) {
-                *s = Contact::Clear;
-            }
-        }
-        path.sweep(graded(-bounds.margin), Known(known), shrunk);
+    // Shrunk, the slices that touch grown, and those near a still arm's
+    // identified model: touching it counts as touching the world.
+    let known = still.filter(|s| s.each.iter().any(|c| c.known));
+    for (s, g) in shrunk.iter_mut().zip(grown.iter()) {
+        let sweep = needs == Needs::All
+            && (*g == Contact::Touches || (*g == Contact::Near && known.is_some()));
+        *s = if sweep { Contact::Clear } else { Contact::Skip };
     }
+    path.sweep(-bounds.margin, Known(known), shrunk);
     for ((verdict, g), s) in out.iter_mut().zip(grown.iter()).zip(shrunk.iter()) {
         *verdict = match (g, s) {
             (_, Contact::Touches) => Verdict::Touches,
@@ -1705,6 +1715,11 @@ enum Contact {
     Touches,
     /// Free, but within reach of another arm.
     Near,
+    /// Touches grown at the point being checked: checked again around it,
+    /// then `Touches`, or `Near` (`near`) or `Clear` again.
+    Rechecking {
+        near: bool,
+    },
 }
 
 /// The points `1..=points` of a path, each once: the end point first, then
@@ -1733,19 +1748,35 @@ struct Path<'a, 'w> {
     q0: &'a JointVector,
     target: &'a JointVector,
     points: usize,
+    /// How far a link may move between the points of a check again.
+    fine_move: f32,
 }
 
 impl Path<'_, '_> {
     /// Sweeps the slices not marked `Skip` with the robot's capsules grown
-    /// by `graded.margin` (shrunk when negative), graded along the arm: a
-    /// slice that touches at a point is not posed at the later ones.
+    /// by `margin` (shrunk when negative), graded along the arm (see
+    /// [`GradedMargin`]). Grown, by how far they may move between checked
+    /// points and by the encoders' error: a slice that touches at a point
+    /// is checked again at points around it, close enough that no link
+    /// moves more than `fine_move` between them, and touches if it does
+    /// there. Shrunk, by the encoders' error alone, as a contact at a
+    /// checked point is sure but for that. A slice that touches is not
+    /// posed at the later points.
     #[inline(never)]
-    fn sweep(&self, graded: GradedMargin, still: StillUse<'_>, found: &mut [Contact]) {
+    fn sweep(&self, margin: f32, still: StillUse<'_>, found: &mut [Contact]) {
         let Some(mount) = self.robot.arms().get(self.arm).map(|a| a.mount) else {
             return;
         };
-        let mut stack = ArmStack::with_graded_margin(graded);
-        for k in coarse_to_fine(self.points) {
+        let grown = margin > 0.0;
+        let coarse = GradedMargin {
+            margin,
+            half_steps: self.half_steps(grown, 1),
+        };
+        let mut stack = ArmStack::with_graded_margin(coarse);
+        let points = self.points as f32;
+        // Grown, the start too: the half step after it is checked from it.
+        let start = grown.then_some(0);
+        for k in coarse_to_fine(self.points).chain(start) {
             // Slices are only ever marked as touching: once none is left to
             // pose, none is at the later points.
             if found
@@ -1754,42 +1785,140 @@ impl Path<'_, '_> {
             {
                 break;
             }
-            let q = self.q0.lerp(self.target, k as f32 / self.points as f32);
-            let motions = JointMotions::of_joints(self.robot, &q, self.joints);
-            stack.reset(mount);
-            let mut previous = Slice::new();
-            for (index, contact) in found.iter_mut().enumerate() {
-                if matches!(contact, Contact::Skip | Contact::Touches) {
-                    continue;
-                }
-                let Some(slots) = self.slices.get(index) else {
-                    break;
-                };
-                let shared = shared_prefix(&previous, &slots);
-                let touches = stack.advance(
-                    self.robot,
-                    self.world,
-                    self.arm as u8,
-                    &slots,
-                    shared,
-                    &motions,
-                );
-                previous = slots;
-                match still {
-                    _ if touches => *contact = Contact::Touches,
-                    Known(Some(still)) if still.touches_known(&stack.capsules) => {
-                        *contact = Contact::Touches;
-                    }
-                    Near(Some(still))
-                        if *contact != Contact::Near && still.near(&stack.capsules) =>
+            let at = k as f32;
+            let pass = Pass::At { recheck: grown };
+            self.pose(&mut stack, mount, at / points, found, pass, still);
+            if !found
+                .iter()
+                .any(|c| matches!(c, Contact::Rechecking { .. }))
+            {
+                continue;
+            }
+            // Around the point, from halfway to the one before to halfway
+            // to the one after (within the path), at `fine` points each
+            // covering its share.
+            let ratio = libm::ceilf(stack.largest_move / self.fine_move.max(f32::MIN_POSITIVE));
+            let ratio = (ratio as usize).clamp(1, (MAX_CHECKS / self.points).max(1));
+            let from = (at - 0.5).max(0.0);
+            let width = (at + 0.5).min(points) - from;
+            let fine = libm::ceilf(ratio as f32 * width).max(1.0) as usize;
+            if ratio > 1 {
+                stack.regrade(GradedMargin {
+                    margin,
+                    half_steps: self.half_steps(true, ratio),
+                });
+                for i in 0..fine {
+                    if !found
+                        .iter()
+                        .any(|c| matches!(c, Contact::Rechecking { .. }))
                     {
-                        *contact = Contact::Near;
+                        break;
                     }
-                    _ => {}
+                    let t = (from + (i as f32 + 0.5) * width / fine as f32) / points;
+                    self.pose(&mut stack, mount, t, found, Pass::Around, still);
+                }
+                stack.regrade(coarse);
+            }
+            for contact in found.iter_mut() {
+                if let Contact::Rechecking { near } = *contact {
+                    *contact = match (ratio > 1, near) {
+                        (false, _) => Contact::Touches,
+                        (true, true) => Contact::Near,
+                        (true, false) => Contact::Clear,
+                    };
                 }
             }
         }
     }
+
+    /// Each joint's half step between `ratio` times the path's points, or
+    /// none when the capsules are not grown.
+    fn half_steps(&self, grown: bool, ratio: usize) -> [f32; MAX_MODULES] {
+        let mut half_steps = [0.0f32; MAX_MODULES];
+        if grown {
+            let points = (self.points * ratio) as f32;
+            for ((half, a), b) in half_steps
+                .iter_mut()
+                .zip(self.q0.as_slice())
+                .zip(self.target.as_slice())
+            {
+                *half = 0.5 * libm::fabsf(b - a) / points;
+            }
+        }
+        half_steps
+    }
+
+    /// Poses the slices `pass` takes at `t` of the path (0: the start, 1:
+    /// the end) and marks what they meet.
+    fn pose(
+        &self,
+        stack: &mut ArmStack,
+        mount: Pose,
+        t: f32,
+        found: &mut [Contact],
+        pass: Pass,
+        still: StillUse<'_>,
+    ) {
+        let q = self.q0.lerp(self.target, t);
+        let motions = JointMotions::of_joints(self.robot, &q, self.joints);
+        stack.reset(mount);
+        let mut previous = Slice::new();
+        for (index, contact) in found.iter_mut().enumerate() {
+            let posed = match pass {
+                Pass::At { .. } => matches!(contact, Contact::Clear | Contact::Near),
+                Pass::Around => matches!(contact, Contact::Rechecking { .. }),
+            };
+            if !posed {
+                continue;
+            }
+            let Some(slots) = self.slices.get(index) else {
+                break;
+            };
+            let shared = shared_prefix(&previous, &slots);
+            let touches = stack.advance(
+                self.robot,
+                self.world,
+                self.arm as u8,
+                &slots,
+                shared,
+                &motions,
+            );
+            previous = slots;
+            let capsules = &stack.capsules;
+            let growth = |c: &PosedCapsule| stack.world_growth(usize::from(c.position));
+            *contact = match (pass, still) {
+                (Pass::At { recheck: true }, _) if touches => Contact::Rechecking {
+                    near: *contact == Contact::Near,
+                },
+                _ if touches => Contact::Touches,
+                (Pass::At { .. }, Known(Some(still))) if still.touches_known(capsules) => {
+                    Contact::Touches
+                }
+                (Pass::At { .. }, Near(Some(still)))
+                    if *contact != Contact::Near && still.near(capsules, growth) =>
+                {
+                    Contact::Near
+                }
+                (Pass::Around, Near(Some(still)))
+                    if *contact == (Contact::Rechecking { near: false })
+                        && still.near(capsules, growth) =>
+                {
+                    Contact::Rechecking { near: true }
+                }
+                _ => *contact,
+            };
+        }
+    }
+}
+
+/// Which slices a pose at one point of a path takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Pass {
+    /// At a checked point, those not found touching yet: one that touches
+    /// is `Rechecking` when `recheck`, else `Touches`.
+    At { recheck: bool },
+    /// Around it, those `Rechecking`: one that touches there `Touches`.
+    Around,
 }
 
 #[cfg(test)]

@@ -541,8 +541,10 @@ fn only_an_identified_still_arm_is_touched_for_sure_and_only_beyond_its_margin()
         "into the rival: not for sure"
     );
     // Where it is not sure, the candidate is near: uncertain, not scored.
-    assert!(still.near(&beside(0.0, -0.01)));
-    assert!(!still.near(&beside(0.0, 0.01)));
+    assert!(still.near(&beside(0.0, -0.01), |_| 0.0));
+    assert!(!still.near(&beside(0.0, 0.01), |_| 0.0));
+    // A capsule that may move 2 cm from where it was posed is near.
+    assert!(still.near(&beside(0.0, 0.01), |_| 0.02));
 }
 
 #[test]
@@ -557,7 +559,7 @@ fn tied_models_commute_when_they_differ_only_in_neighbouring_axial_modules() {
         straight_module(0.15, 0.04, Axis::Z, 0.001),
     ];
     let arm = Arm {
-        mount: crate::geometry::Pose::identity(),
+        mount: Pose::identity(),
         first: 0,
         len: 4,
     };
@@ -619,7 +621,7 @@ fn arm5_with_twin_rolls() -> Robot {
     .map(|&(length, axis)| straight_module_within_two(length, axis))
     .collect();
     let arm = Arm {
-        mount: crate::geometry::Pose::translation(0.0, 0.0, 0.2),
+        mount: Pose::translation(0.0, 0.0, 0.2),
         first: 0,
         len: 5,
     };
@@ -682,7 +684,7 @@ fn a_true_twin_beside_another_arm_is_reported_indistinguishable_after_barren_pat
     let arms = [
         first.arms()[0],
         Arm {
-            mount: crate::geometry::Pose::translation(-1.5, 1.5, 0.2),
+            mount: Pose::translation(-1.5, 1.5, 0.2),
             first: 5,
             len: 3,
         },
@@ -700,4 +702,99 @@ fn a_true_twin_beside_another_arm_is_reported_indistinguishable_after_barren_pat
         twin,
         2 * ExactParams::DEFAULT.barren_patience,
     );
+}
+
+#[test]
+fn a_free_verdict_holds_between_the_checked_points() {
+    // arm4's links and axes with encoders of 0.03°, so that what a free
+    // verdict must cover is the motion between checked points. Small balls
+    // are placed where a random point of a random link passes at a random
+    // moment of a motion of every joint, pushed out by up to 2 cm: a
+    // verdict is free only if no pose along the path (every 10⁻⁴ of it)
+    // touches the ball.
+    let modules: std::vec::Vec<crate::kinematics::Module> = [0.15, 0.2, 0.25, 0.3]
+        .iter()
+        .zip({
+            use crate::kinematics::Axis::{X, Y};
+            [X, Y, X, Y]
+        })
+        .map(|(&length, axis)| testing::straight_module(length, 0.04, axis, 0.0005))
+        .collect();
+    let arm = Arm {
+        mount: Pose::translation(0.0, 0.0, 0.2),
+        first: 0,
+        len: 4,
+    };
+    let robot = Robot::new(&modules, &[arm], 1).unwrap();
+    let nominal = Model::nominal(&robot);
+    let mut slices = ArmSlices::new();
+    slices.push(nominal.slots()).unwrap();
+    let spacing = ExactParams::DEFAULT.check_spacing;
+    let bounds = Bounds {
+        robot: &robot,
+        margin: 0.5 * robot.arm_reach(0) * 0.5 * spacing,
+    };
+    let q0 = testing::q(&[0.3, -0.2, 0.4, 0.1]);
+    let target = testing::q(&[1.3, 0.9, -0.6, 1.2]);
+    let posed_at = |t: f32, world: &ScreenedWorld<'_>| {
+        let mut stack = ArmStack::new();
+        stack.reset(arm.mount);
+        let motions = JointMotions::new(&robot, &q0.lerp(&target, t));
+        let touches = stack.advance(&robot, world, 0, nominal.slots(), 0, &motions);
+        (touches, stack.capsules)
+    };
+    let empty = World::new(&[]).unwrap();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+    let (mut free, mut touched) = (0, 0);
+    for _ in 0..400 {
+        // Midway between two points `spacing` apart in the joint that
+        // moves most, where a link is farthest from where it is checked.
+        let between = 0.5 + (rng.next_u64() % 22) as f32;
+        let (_, capsules) = posed_at(between / 22.0, &ScreenedWorld::new(&empty));
+        let capsule = capsules[rng.next_u64() as usize % capsules.len()].capsule;
+        let along = crate::random::unit(&mut rng);
+        let point = capsule.a + (capsule.b - capsule.a) * along;
+        let direction = crate::geometry::Vector::new(
+            uniform(&mut rng, -1.0, 1.0),
+            uniform(&mut rng, -1.0, 1.0),
+            uniform(&mut rng, -1.0, 1.0),
+        )
+        .normalize();
+        let ball = 0.01;
+        let out = capsule.radius + ball + uniform(&mut rng, 0.0, 0.02);
+        let world = World::new(&[crate::world::Shape::Sphere(crate::geometry::Sphere::new(
+            point + direction * out,
+            ball,
+        ))])
+        .unwrap();
+        let screened = ScreenedWorld::new(&world);
+        let mut verdict = [Verdict::Free];
+        predict_path(
+            &bounds,
+            &screened,
+            0,
+            &slices,
+            &q0,
+            &target,
+            spacing,
+            None,
+            Needs::All,
+            &mut verdict,
+        );
+        let touches = (0..=10_000).any(|k| posed_at(k as f32 / 10_000.0, &screened).0);
+        if touches {
+            touched += 1;
+            assert_ne!(
+                verdict[0],
+                Verdict::Free,
+                "a ball at {:?}",
+                point + direction * out
+            );
+        } else if verdict[0] == Verdict::Free {
+            free += 1;
+        }
+    }
+    // Premise: most balls are touched, and some paths that miss theirs are
+    // told free.
+    assert!(touched > 200 && free > 25, "touched {touched}, free {free}");
 }

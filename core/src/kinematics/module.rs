@@ -88,6 +88,15 @@ impl Link {
             && libm::fabsf(z.y) < TOLERANCE
             && z.z > 0.0
     }
+
+    /// How far the link's capsule segments reach from its frame's origin
+    /// (the joint), radii left out.
+    pub fn extent(&self) -> f32 {
+        self.capsules
+            .iter()
+            .map(|c| c.a.coords.norm().max(c.b.coords.norm()))
+            .fold(0.0, f32::max)
+    }
 }
 
 #[derive(Clone, Debug, PartialEq)]

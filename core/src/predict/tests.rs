@@ -256,37 +256,41 @@ fn apart_reaches_have_no_overlapping_bounds() {
 }
 
 /// Whether the one arm of `robot`, posed at `values` as its nominal model,
-/// touches itself; with `graded`, its capsules grown by that margin graded
-/// along the arm.
-fn arm_touches(robot: &Robot, values: &[f32], graded: Option<GradedMargin>) -> bool {
-    arm_touches_in(robot, &World::new(&[]).unwrap(), values, graded)
+/// touches itself, posed and tested by `stack`.
+fn arm_touches(robot: &Robot, values: &[f32], stack: ArmStack) -> bool {
+    arm_touches_in(robot, &World::new(&[]).unwrap(), values, stack)
 }
 
 /// [`arm_touches`], in `world`.
-fn arm_touches_in(
-    robot: &Robot,
-    world: &World,
-    values: &[f32],
-    graded: Option<GradedMargin>,
-) -> bool {
+fn arm_touches_in(robot: &Robot, world: &World, values: &[f32], mut stack: ArmStack) -> bool {
     let screened = ScreenedWorld::new(world);
     let model = Model::nominal(robot);
     let motions = JointMotions::new(robot, &testing::q(values));
-    let mut stack = match graded {
-        Some(graded) => ArmStack::with_graded_margin(graded),
-        None => ArmStack::new(),
-    };
     stack.reset(robot.arms()[0].mount);
     stack.advance(robot, &screened, 0, model.slots(), 0, &motions)
 }
 
-/// `margin` on every pair and link: steps so large between checked points
-/// that the graded margin is the whole one everywhere.
-fn whole(margin: f32) -> Option<GradedMargin> {
-    Some(GradedMargin {
-        margin,
-        half_steps: [10.0; MAX_MODULES],
-    })
+/// Capsules as built.
+fn as_built() -> ArmStack {
+    ArmStack::new()
+}
+
+/// Every capsule grown by `margin`, or shrunk by it when negative (graded,
+/// with steps so large that the whole margin is taken off everywhere).
+fn whole(margin: f32) -> ArmStack {
+    if margin < 0.0 {
+        return graded(margin, [10.0; MAX_MODULES]);
+    }
+    ArmStack {
+        margin: Some(margin),
+        ..ArmStack::new()
+    }
+}
+
+/// Grown (shrunk) by `margin` and graded with joints moving by
+/// `half_steps` between checked points.
+fn graded(margin: f32, half_steps: [f32; MAX_MODULES]) -> ArmStack {
+    ArmStack::with_graded_margin(GradedMargin { margin, half_steps })
 }
 
 /// The smallest margin, to a tenth of a millimetre, at which `robot` at
@@ -321,11 +325,13 @@ fn links_few_joints_apart_meet_with_the_error_of_the_joints_between() {
     );
     let still = [0.0f32; MAX_MODULES];
     let fold = [0.0, 2.2, 0.0];
-    assert!(!arm_touches(&robot, &fold, None), "premise: free as built");
+    assert!(
+        !arm_touches(&robot, &fold, as_built()),
+        "premise: free as built"
+    );
     let gap = 2.0 * margin_at_contact(&robot, &fold, true);
     assert!(gap > 0.015 && gap < 0.03, "premise: a gap of {gap}");
     let margin = 0.6 * gap;
-    let graded = |margin, half_steps| Some(GradedMargin { margin, half_steps });
     assert!(
         arm_touches(&robot, &fold, whole(margin)),
         "the whole margin: 1.2 gaps"
@@ -334,8 +340,8 @@ fn links_few_joints_apart_meet_with_the_error_of_the_joints_between() {
         !arm_touches(&robot, &fold, graded(margin, still)),
         "graded: about 6 mm"
     );
-    // Large steps of joints 1 and 2 between checked points bring the pair's
-    // margin back up to, at most, what the grown capsules give.
+    // Steps of joints 1 and 2 of 0.1 between checked points add what they
+    // can move link 2 against link 0: 0.05 · (0.4 + 0.3) m, over the gap.
     let mut moving = still;
     moving[1] = 0.05;
     moving[2] = 0.05;
@@ -368,29 +374,29 @@ fn a_link_thinner_than_the_margin_surely_touches_only_what_it_overlaps() {
         1,
     );
     let fold = |axes_apart: f32| [0.0, core::f32::consts::PI - (axes_apart / 0.1).asin(), 0.0];
-    let shrunk = Some(GradedMargin {
-        margin: -0.03,
-        half_steps: [0.0; MAX_MODULES],
-    });
+    let shrunk = || graded(-0.03, [0.0; MAX_MODULES]);
     // 2 cm clear: neither as built nor shrunk.
     assert!(
-        !arm_touches(&robot, &fold(0.03), None),
+        !arm_touches(&robot, &fold(0.03), as_built()),
         "premise: free as built"
     );
     assert!(
-        !arm_touches(&robot, &fold(0.03), shrunk),
+        !arm_touches(&robot, &fold(0.03), shrunk()),
         "2 cm clear is no sure touch"
     );
     // Overlapping by 8 mm: as built and shrunk.
     assert!(
-        arm_touches(&robot, &fold(0.002), None),
+        arm_touches(&robot, &fold(0.002), as_built()),
         "premise: overlapping"
     );
-    assert!(arm_touches(&robot, &fold(0.002), shrunk), "a sure touch");
+    assert!(arm_touches(&robot, &fold(0.002), shrunk()), "a sure touch");
     // Overlapping by less than the pair's margin: not sure.
-    assert!(arm_touches(&robot, &fold(0.0097), None), "premise: 0.3 mm");
     assert!(
-        !arm_touches(&robot, &fold(0.0097), shrunk),
+        arm_touches(&robot, &fold(0.0097), as_built()),
+        "premise: 0.3 mm"
+    );
+    assert!(
+        !arm_touches(&robot, &fold(0.0097), shrunk()),
         "within the margin"
     );
 }
@@ -408,10 +414,7 @@ fn a_link_thinner_than_its_pose_error_surely_touches_the_world_only_that_deep_in
         0.02,
         1,
     );
-    let shrunk = Some(GradedMargin {
-        margin: -0.03,
-        half_steps: [0.0; MAX_MODULES],
-    });
+    let shrunk = || graded(-0.03, [0.0; MAX_MODULES]);
     // A box whose face at x = −depth the link's axis (x = 0) crosses.
     let box_with_axis_inside = |depth: f32| {
         let corners = (
@@ -422,16 +425,16 @@ fn a_link_thinner_than_its_pose_error_surely_touches_the_world_only_that_deep_in
     };
     for depth in [0.001, 0.003] {
         assert!(
-            arm_touches_in(&robot, &box_with_axis_inside(depth), &[0.0], None),
+            arm_touches_in(&robot, &box_with_axis_inside(depth), &[0.0], as_built()),
             "premise: {depth} inside touches as built"
         );
     }
     assert!(
-        !arm_touches_in(&robot, &box_with_axis_inside(0.001), &[0.0], shrunk),
+        !arm_touches_in(&robot, &box_with_axis_inside(0.001), &[0.0], shrunk()),
         "1 mm inside is within the pose error"
     );
     assert!(
-        arm_touches_in(&robot, &box_with_axis_inside(0.003), &[0.0], shrunk),
+        arm_touches_in(&robot, &box_with_axis_inside(0.003), &[0.0], shrunk()),
         "3 mm inside is a sure touch"
     );
 }
