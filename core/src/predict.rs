@@ -328,7 +328,7 @@ impl ArmStack {
                 // with this position: grown, with the earliest, as fewer
                 // joints lie between later ones; shrunk, the whole margin.
                 let widest_pair = match self.graded {
-                    Some(graded) if GRADED => graded
+                    Some(graded) if GRADED && far > 0 => graded
                         .pair_change(self, 0, position, extent)
                         .max(2.0 * (-graded.margin).max(0.0)),
                     _ => 0.0,

@@ -1663,7 +1663,9 @@ fn predict_path(
             && (*g == Contact::Touches || (*g == Contact::Near && known.is_some()));
         *s = if sweep { Contact::Clear } else { Contact::Skip };
     }
-    path.sweep(-bounds.margin, Known(known), shrunk);
+    if shrunk.contains(&Contact::Clear) {
+        path.sweep(-bounds.margin, Known(known), shrunk);
+    }
     for ((verdict, g), s) in out.iter_mut().zip(grown.iter()).zip(shrunk.iter()) {
         *verdict = match (g, s) {
             (_, Contact::Touches) => Verdict::Touches,

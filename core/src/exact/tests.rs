@@ -595,9 +595,6 @@ fn tied_models_commute_when_they_differ_only_in_neighbouring_axial_modules() {
     assert!(exact.ties_commute(&space, &robot), "a run of three");
 }
 
-/// Two identical rolls about their own link axis, next to each other:
-/// swapped, they pose every link where it was, so no contact can tell the
-/// truth from its twin.
 /// A straight module of `length` about `axis`, its joint within ±2 rad.
 fn straight_module_within_two(
     length: f32,
@@ -609,6 +606,9 @@ fn straight_module_within_two(
     module
 }
 
+/// Two identical rolls about their own link axis, next to each other:
+/// swapped, they pose every link where it was, so no contact can tell the
+/// truth from its twin.
 fn arm5_with_twin_rolls() -> Robot {
     let modules: std::vec::Vec<crate::kinematics::Module> = [
         (0.15, crate::kinematics::Axis::X),
