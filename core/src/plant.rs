@@ -119,7 +119,6 @@ pub struct Plant {
     rng: Xoshiro256PlusPlus,
     noise: SensorNoise,
     noise_rng: Xoshiro256PlusPlus,
-    scratch: PosedRobot,
 }
 
 /// Mixed into the seed of the sensor-error stream.
@@ -142,7 +141,7 @@ impl Plant {
         if !robot.within_limits(&start) {
             return Err(PlantError::StartOutsideLimits);
         }
-        let mut plant = Plant {
+        let plant = Plant {
             robot,
             world,
             truth,
@@ -153,7 +152,6 @@ impl Plant {
             rng: Xoshiro256PlusPlus::seed_from_u64(seed),
             noise: SensorNoise::NONE,
             noise_rng: Xoshiro256PlusPlus::seed_from_u64(seed ^ NOISE_STREAM),
-            scratch: PosedRobot::default(),
         };
         if plant.in_contact(&start) {
             return Err(PlantError::StartInCollision);
@@ -172,15 +170,13 @@ impl Plant {
     }
 
     /// Whether the true robot at true joint positions `q` touches anything.
-    pub fn in_contact(&mut self, q: &JointVector) -> bool {
+    /// The posed robot is scratch on the stack, not kept in the plant, so
+    /// that a plant beside an identifier does not hold it while the
+    /// identifier selects a test.
+    pub fn in_contact(&self, q: &JointVector) -> bool {
         let motions = JointMotions::new(&self.robot, q);
-        model_collides(
-            &self.robot,
-            &self.world,
-            &self.truth,
-            &motions,
-            &mut self.scratch,
-        )
+        let mut posed = PosedRobot::default();
+        model_collides(&self.robot, &self.world, &self.truth, &motions, &mut posed)
     }
 
     /// Moves toward `target` (clamped to the joint limits).

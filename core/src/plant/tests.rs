@@ -289,7 +289,7 @@ fn predictions_and_the_plant_share_the_joint_reading() {
     let (mut differ, mut collide, mut agree) = (0, 0, 0);
     for robot in [&by_module, &by_position] {
         let truth = draw_truth(&space, robot, &world, &start, &mut rng, 1000).unwrap();
-        let mut plant = Plant::new(
+        let plant = Plant::new(
             robot.clone(),
             world.clone(),
             truth,
