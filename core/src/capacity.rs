@@ -33,3 +33,15 @@ pub const MAX_LINK_CAPSULES: usize = 3;
 pub const MAX_CAPSULES: usize = MAX_MODULES * MAX_LINK_CAPSULES;
 /// Fixed obstacles in the world (torso, table, wall, ...).
 pub const MAX_OBSTACLES: usize = 12;
+/// A model's rank in its space ([`crate::space::ModelSpace::rank`]):
+/// `u64` for a microcontroller, `u128` with the `large-robots` feature,
+/// whose orders of three arms of 10 modules number (10!)³ ≈ 4.8 · 10¹⁹,
+/// more than 2⁶⁴.
+#[cfg(not(feature = "large-robots"))]
+pub type Rank = u64;
+/// A model's rank in its space ([`crate::space::ModelSpace::rank`]):
+/// `u64` for a microcontroller, `u128` with the `large-robots` feature,
+/// whose orders of three arms of 10 modules number (10!)³ ≈ 4.8 · 10¹⁹,
+/// more than 2⁶⁴.
+#[cfg(feature = "large-robots")]
+pub type Rank = u128;

@@ -22,6 +22,7 @@
 //!   identified model's posterior has reached `exact.confidence` (checked
 //!   after every test).
 
+use crate::capacity::Rank;
 use crate::evolve::{BankKey, EvolutionStats, ModelBank, Population, evolve};
 use crate::exact::{Exact, ExactTest, Scores};
 use crate::kinematics::{JointVector, Model, PosedRobot, Robot};
@@ -66,7 +67,7 @@ pub enum Error {
     /// μ + λ exceeds the number of models M.
     PopulationExceedsSpace {
         population: usize,
-        models: u64,
+        models: Rank,
     },
     /// The bank cannot hold μ + λ + λ·(max_iterations − 1) models.
     BankTooSmall {
@@ -75,7 +76,7 @@ pub enum Error {
     },
     /// The space has more models than the bank's key type can rank.
     RanksTooWide {
-        models: u64,
+        models: Rank,
     },
     /// A parameter is out of range.
     Parameter(Parameter),
@@ -243,7 +244,7 @@ pub struct Identifier<S, const P: usize, const B: usize, T, K = u64> {
     truth_found_at: Option<u32>,
     confident: Option<(u32, Model)>,
     confident_tests: Option<u32>,
-    leader: Option<(u64, u32)>,
+    leader: Option<(Rank, u32)>,
     last_fittest: Option<Model>,
     evolution: EvolutionStats,
 }
@@ -287,7 +288,11 @@ impl<S: ModelSpace, const P: usize, const B: usize, T: Scores, K: BankKey>
         truth: Option<Model>,
     ) -> Result<Self, Error> {
         params.check_capacity(P, B, space.size())?;
-        if !ModelBank::<B, K>::holds_ranks_of(space.size()) {
+        // The bank ranks models for the paper's strategy: where the exact
+        // one runs, a space may have more models than its keys count.
+        let exact_runs =
+            params.strategy == Strategy::Exact && Exact::<T>::fits(&space, &robot, &params.exact);
+        if !exact_runs && !ModelBank::<B, K>::holds_ranks_of(space.size()) {
             return Err(Error::RanksTooWide {
                 models: space.size(),
             });

@@ -11,6 +11,7 @@
 //! This module does not know configuration files: a driver maps a
 //! [`Parameter`] to its own key.
 
+use crate::capacity::Rank;
 use crate::evolve::EvolutionParams;
 use crate::exact::{ExactParams, MAX_PROPOSALS, MAX_SAMPLE};
 use crate::identify::{Error, StopRule, Strategy};
@@ -259,7 +260,7 @@ impl Params {
     /// bank capacity `bank` (B) and the number of models `models` of the
     /// space: μ + λ fits P and the space and is a multiple of 1 + λ/μ, and
     /// the bank holds every model the run may examine.
-    pub fn check_capacity(&self, capacity: usize, bank: usize, models: u64) -> Result<(), Error> {
+    pub fn check_capacity(&self, capacity: usize, bank: usize, models: Rank) -> Result<(), Error> {
         let population = self.population;
         let per_family = self.evolution.children_per_parent.saturating_add(1);
         if population == 0 || population > capacity || !population.is_multiple_of(per_family) {
@@ -269,7 +270,7 @@ impl Params {
                 per_family,
             });
         }
-        if population as u64 > models {
+        if population as Rank > models {
             return Err(Error::PopulationExceedsSpace { population, models });
         }
         let children = population - population / per_family;

@@ -174,7 +174,7 @@ fuzz_target!(|input: &[u8]| {
     };
     let setup = &problem.setup;
     let truth = (choice & 0x40 != 0)
-        .then(|| problem.space.unrank(seed % problem.space.size()))
+        .then(|| problem.space.unrank(u128::from(seed) % problem.space.size()))
         .flatten();
     let Ok(identifier) = Small::new(
         setup.robot.clone(),

@@ -26,7 +26,7 @@ fn main() {
     let rank = problem.space.rank(&truth).unwrap();
     let digits: Vec<usize> = (0..sizes.len())
         .map(|a| {
-            let weight: u64 = sizes.iter().skip(a + 1).product();
+            let weight: u128 = sizes.iter().skip(a + 1).product();
             ((rank / weight) % sizes[a]) as usize
         })
         .collect();
@@ -86,14 +86,14 @@ fn main() {
     println!("truth mispredicted {truth_misses} tests");
     let e = id.exact().unwrap();
     for a in 0..sizes.len() {
-        let weight: u64 = sizes.iter().skip(a + 1).product();
+        let weight: u128 = sizes.iter().skip(a + 1).product();
         let mut rivals: Vec<(u8, usize)> = (0..sizes[a] as usize)
             .filter_map(|i| e.mismatches(a, i).map(|(m, best)| (m - best, i)))
             .filter(|(d, _)| *d <= 2)
             .collect();
         rivals.sort();
         for (d, i) in rivals.iter().take(12) {
-            let model = problem.space.unrank(*i as u64 * weight).unwrap();
+            let model = problem.space.unrank(*i as u128 * weight).unwrap();
             let arm = problem.setup.robot.arms()[a].positions();
             let names: Vec<String> = model.slots()[arm]
                 .iter()

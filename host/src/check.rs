@@ -10,6 +10,7 @@
 
 use crate::config::{Problem, RobotSetup, SpaceName, StrategyName};
 use crate::identifier::EXACT_CAPACITY;
+use bodyschema_core::capacity::Rank;
 use bodyschema_core::collision::{Contact, first_contact};
 use bodyschema_core::kinematics::{
     Axis, JointMotions, JointVector, Model, Module, PosedRobot, Robot, pose_robot,
@@ -76,9 +77,9 @@ pub fn structural_warnings(problem: &Problem) -> Vec<String> {
     let robot = &setup.robot;
     let name = |m: usize| setup.module_names.get(m).map_or("?", String::as_str);
     let mut out = Vec::new();
-    let candidates: u64 = problem.space.arm_sizes().iter().sum();
+    let candidates: Rank = problem.space.arm_sizes().iter().sum();
     let exact = problem.algorithm.strategy == StrategyName::Exact;
-    if exact && candidates > EXACT_CAPACITY as u64 {
+    if exact && candidates > EXACT_CAPACITY as Rank {
         out.push(format!(
             "the exact strategy keeps a score of at most {EXACT_CAPACITY} candidates over all \
              arms and this space has {candidates}: the paper's strategy runs instead"
@@ -86,7 +87,7 @@ pub fn structural_warnings(problem: &Problem) -> Vec<String> {
     } else if exact {
         let (above, start) = (problem.exact.sampled_above, problem.exact.sample_start);
         for (a, &size) in problem.space.arm_sizes().iter().enumerate() {
-            if size > above as u64 {
+            if size > above as Rank {
                 out.push(format!(
                     "arm `{}` has {size} candidates, more than exact.sampled_above = {above}: \
                      the exact strategy samples it ({start} scored from the first test, then \

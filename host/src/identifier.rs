@@ -30,6 +30,7 @@ pub struct HeapScores {
 }
 
 impl Scores for HeapScores {
+    const CAPACITY: usize = EXACT_CAPACITY;
     const KEEPS_HISTORY: bool = true;
 
     fn reset(&mut self, len: usize, value: u8) -> bool {

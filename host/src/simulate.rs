@@ -4,6 +4,7 @@
 use crate::config::Problem;
 use crate::identifier::HostIdentifier;
 use crate::seeds::TrialSeeds;
+use bodyschema_core::capacity::Rank;
 use bodyschema_core::identify::{Action, Identifier, Outcome, Params, StopReason};
 use bodyschema_core::kinematics::Model;
 use bodyschema_core::plant::{Plant, PlantError, draw_truth};
@@ -354,7 +355,7 @@ pub struct Summary {
     pub models: Stat,
     /// Models examined / M, as a fraction.
     pub model_rate: f64,
-    pub model_space_size: u64,
+    pub model_space_size: Rank,
     pub tests: Stat,
     pub test_length: Stat,
     pub test_length_per_test: f64,
@@ -510,7 +511,7 @@ impl Summary {
             "models_mean": self.models.mean,
             "models_std": self.models.std,
             "model_rate": self.model_rate,
-            "model_space_size": self.model_space_size,
+            "model_space_size": count_value(self.model_space_size),
             "tests_mean": self.tests.mean,
             "tests_std": self.tests.std,
             "test_length_mean": self.test_length.mean,
@@ -545,4 +546,10 @@ impl Summary {
             self.test_length,
         )
     }
+}
+
+/// A count as a JSON number: exact up to 2^64, beyond it (orders of three
+/// arms of 10 modules) the nearest double.
+fn count_value(count: Rank) -> serde_json::Value {
+    u64::try_from(count).map_or_else(|_| serde_json::json!(count as f64), serde_json::Value::from)
 }

@@ -1,6 +1,6 @@
 //! One model-space type for the drivers: order or axes, chosen by config.
 
-use bodyschema_core::capacity::MAX_ARMS;
+use bodyschema_core::capacity::{MAX_ARMS, Rank};
 use bodyschema_core::kinematics::Model;
 use bodyschema_core::space::{AxesSpace, ModelSpace, OrderSpace, SpaceError};
 use rand_core::Rng;
@@ -38,7 +38,7 @@ impl AnySpace {
 }
 
 impl ModelSpace for AnySpace {
-    fn size(&self) -> u64 {
+    fn size(&self) -> Rank {
         self.inner().size()
     }
     fn elements(&self) -> usize {
@@ -50,16 +50,16 @@ impl ModelSpace for AnySpace {
     fn mutate(&self, parent: &Model, rng: &mut dyn Rng) -> Model {
         self.inner().mutate(parent, rng)
     }
-    fn rank(&self, model: &Model) -> Option<u64> {
+    fn rank(&self, model: &Model) -> Option<Rank> {
         self.inner().rank(model)
     }
-    fn unrank(&self, rank: u64) -> Option<Model> {
+    fn unrank(&self, rank: Rank) -> Option<Model> {
         self.inner().unrank(rank)
     }
     fn wrong_elements(&self, model: &Model, reference: &Model) -> usize {
         self.inner().wrong_elements(model, reference)
     }
-    fn arm_sizes(&self) -> heapless::Vec<u64, MAX_ARMS> {
+    fn arm_sizes(&self) -> heapless::Vec<Rank, MAX_ARMS> {
         self.inner().arm_sizes()
     }
 }

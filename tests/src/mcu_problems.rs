@@ -90,7 +90,7 @@ fn problem_module(name: &str, file: &str, problem: &Problem) -> Result<String, S
     let per_family = params.evolution.children_per_parent + 1;
     let children = params.population - params.population / per_family;
     let bank = params.population + children * (params.max_iterations.max(1) as usize - 1);
-    let exact: u64 = problem.space.arm_sizes().iter().sum();
+    let exact: bodyschema_core::capacity::Rank = problem.space.arm_sizes().iter().sum();
     let key = if problem.space.size() <= 1 << 32 {
         "u32"
     } else {

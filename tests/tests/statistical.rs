@@ -2,6 +2,7 @@
 //! against the simulated robot, as `bodyschema simulate` runs it.
 
 use bodyschema_core::identify::{Action, StopReason, StopRule, Strategy};
+use bodyschema_core::space::ModelSpace;
 use bodyschema_host::check::structural_warnings;
 use bodyschema_host::config::{Problem, StrategyName};
 use bodyschema_host::simulate::{Summary, Trial, run_trials};
@@ -143,6 +144,69 @@ fn each_trial_record_says_how_it_ended_after_how_many_tests_and_on_what() {
         }
     }
     assert_ne!(results[0].truth, results[1].truth, "premise: two truths");
+}
+
+/// Three arms of 10 modules: (10!)³ ≈ 4.8 · 10¹⁹ orders, more than a
+/// `u64` ranks. The exact strategy still scores each arm apart, each
+/// sampled (every 111th of its 10! orders from the first test).
+#[test]
+fn three_arms_of_10_modules_are_identified_by_the_exact_strategy_each_arm_sampled() {
+    let dir = std::env::temp_dir().join(format!("bodyschema-tri10-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let configs = format!("{}/../configs", env!("CARGO_MANIFEST_DIR"));
+    let ten = std::fs::read_to_string(format!("{configs}/snake10.toml")).unwrap();
+    let (arm_start, obstacles_start) = (
+        ten.find("[[arm]]").unwrap(),
+        ten.find("[[obstacle]]").unwrap(),
+    );
+    let zeros = |n: usize| vec!["0.0"; n].join(", ");
+    let head = ten[..arm_start].replace(
+        &format!("start = [{}]", zeros(10)),
+        &format!("start = [{}]", zeros(30)),
+    );
+    let mut three = head.clone();
+    for (i, y) in ["-1.30", "0.00", "1.30"].iter().enumerate() {
+        three += &ten[arm_start..obstacles_start]
+            .replace("name = \"", &format!("name = \"t{i}_"))
+            .replace(
+                "mount = { xyz = [0.0, 0.0, 0.10]",
+                &format!("mount = {{ xyz = [0.0, {y}, 0.10]"),
+            );
+    }
+    three += &ten[obstacles_start..];
+    assert_eq!(three.matches("[[arm.module]]").count(), 30);
+    std::fs::write(dir.join("tri10.toml"), three).unwrap();
+    let order = std::fs::read_to_string(format!("{configs}/snake10-order.toml")).unwrap();
+    std::fs::write(
+        dir.join("tri10-order.toml"),
+        order.replace("robot = \"snake10.toml\"", "robot = \"tri10.toml\""),
+    )
+    .unwrap();
+    let loaded = Problem::load(&dir.join("tri10-order.toml").to_string_lossy());
+    std::fs::remove_dir_all(&dir).unwrap();
+    let problem = loaded.unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(problem.space.size(), 3_628_800u128.pow(3));
+    let warnings = structural_warnings(&problem);
+    assert!(
+        !warnings
+            .iter()
+            .any(|w| w.contains("the paper's strategy runs instead"))
+    );
+    assert_eq!(
+        warnings
+            .iter()
+            .filter(|w| w.contains("the exact strategy samples it"))
+            .count(),
+        3
+    );
+    let params = problem
+        .params(StopRule::Confident)
+        .unwrap_or_else(|(k, m)| panic!("{k}: {m}"));
+    let mut trial = Trial::new(&problem, &params, 1, 0).unwrap_or_else(|e| panic!("{e}"));
+    assert!(matches!(trial.identifier.next_action(), Action::MoveTo(_)));
+    let outcome = trial.identifier.outcome();
+    assert_eq!(outcome.strategy, Strategy::Exact);
+    assert_eq!(outcome.models_examined, 3 * 32_692);
 }
 
 /// Where the default strategy samples, and where it hands over to the

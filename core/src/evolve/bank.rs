@@ -1,3 +1,5 @@
+use crate::capacity::Rank;
+
 /// [`ModelBank::insert`] on a full bank, or with a rank too wide for its
 /// key type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -9,21 +11,34 @@ impl core::fmt::Display for BankFull {
     }
 }
 
-/// How the bank stores one rank: `u64` holds any rank, `u32` halves the
-/// bank for spaces of at most 2^32 models (Baxter's order has 25.4 million).
+/// How the bank stores one rank: `u64` for spaces of at most 2^64 models,
+/// `u32` halves the bank for spaces of at most 2^32 (Baxter's order has
+/// 25.4 million), and with the `large-robots` feature `u128` holds any
+/// [`Rank`].
 pub trait BankKey: Copy + Ord + core::fmt::Debug {
     /// The key of `rank`, `None` when it does not fit.
-    fn from_rank(rank: u64) -> Option<Self>;
+    fn from_rank(rank: Rank) -> Option<Self>;
 }
 
-impl BankKey for u64 {
-    fn from_rank(rank: u64) -> Option<Self> {
+#[cfg(feature = "large-robots")]
+impl BankKey for u128 {
+    fn from_rank(rank: Rank) -> Option<Self> {
         Some(rank)
     }
 }
 
+impl BankKey for u64 {
+    #[allow(
+        clippy::useless_conversion,
+        reason = "a Rank is a u64 without large-robots"
+    )]
+    fn from_rank(rank: Rank) -> Option<Self> {
+        u64::try_from(rank).ok()
+    }
+}
+
 impl BankKey for u32 {
-    fn from_rank(rank: u64) -> Option<Self> {
+    fn from_rank(rank: Rank) -> Option<Self> {
         u32::try_from(rank).ok()
     }
 }
@@ -51,17 +66,17 @@ impl<const B: usize, K: BankKey> ModelBank<B, K> {
     }
 
     /// Whether every rank of a space of `models` models fits the key type.
-    pub fn holds_ranks_of(models: u64) -> bool {
+    pub fn holds_ranks_of(models: Rank) -> bool {
         K::from_rank(models.saturating_sub(1)).is_some()
     }
 
-    pub fn contains(&self, rank: u64) -> bool {
+    pub fn contains(&self, rank: Rank) -> bool {
         K::from_rank(rank).is_some_and(|key| self.ranks.binary_search(&key).is_ok())
     }
 
     /// `Ok(true)` if added, `Ok(false)` if already there, `Err(BankFull)` if
     /// full and not there, or if `rank` does not fit the key type.
-    pub fn insert(&mut self, rank: u64) -> Result<bool, BankFull> {
+    pub fn insert(&mut self, rank: Rank) -> Result<bool, BankFull> {
         let key = K::from_rank(rank).ok_or(BankFull)?;
         match self.ranks.binary_search(&key) {
             Ok(_) => Ok(false),

@@ -1,3 +1,4 @@
+use crate::capacity::Rank;
 use crate::kinematics::Model;
 
 /// Candidate models with their error h (eq. 4) and miss count in the current
@@ -5,7 +6,7 @@ use crate::kinematics::Model;
 #[derive(Clone, Debug, Default)]
 pub struct Population<const P: usize> {
     models: heapless::Vec<Model, P>,
-    ranks: heapless::Vec<u64, P>,
+    ranks: heapless::Vec<Rank, P>,
     error: heapless::Vec<f32, P>,
     misses: heapless::Vec<u16, P>,
 }
@@ -21,7 +22,7 @@ impl<const P: usize> Population<P> {
     }
 
     /// Appends a model with zero error; `false` when full.
-    pub fn push(&mut self, model: Model, rank: u64) -> bool {
+    pub fn push(&mut self, model: Model, rank: Rank) -> bool {
         // The four vectors always have one length: either the first push
         // is refused (full) or all four succeed.
         self.models.push(model).is_ok()
@@ -49,7 +50,7 @@ impl<const P: usize> Population<P> {
         &self.models
     }
 
-    pub fn ranks(&self) -> &[u64] {
+    pub fn ranks(&self) -> &[Rank] {
         &self.ranks
     }
 
@@ -64,7 +65,7 @@ impl<const P: usize> Population<P> {
         &self.misses
     }
 
-    pub fn contains_rank(&self, rank: u64) -> bool {
+    pub fn contains_rank(&self, rank: Rank) -> bool {
         self.ranks.contains(&rank)
     }
 

@@ -1,4 +1,5 @@
 use super::*;
+use crate::capacity::Rank;
 use crate::kinematics::Model;
 use crate::random::below;
 use crate::space::{ModelSpace, OrderSpace};
@@ -213,7 +214,7 @@ fn full_tournament_picks_the_mu_fittest_in_order() {
                 &mut rng,
                 &mut stats,
             );
-            let expected: Vec<u64> = by_fitness(&errors)[..MU]
+            let expected: Vec<Rank> = by_fitness(&errors)[..MU]
                 .iter()
                 .map(|&s| old_ranks[s])
                 .collect();
@@ -303,7 +304,7 @@ fn evolve_leaves_an_empty_population_alone() {
 fn population_of<const N: usize>(n: usize) -> Population<N> {
     let model = Model::nominal(&testing::robot(1, 3));
     let mut population = Population::new();
-    for rank in 0..n as u64 {
+    for rank in 0..n as Rank {
         assert!(population.push(model, rank));
     }
     population
@@ -398,7 +399,7 @@ fn bank_is_a_sorted_set_that_refuses_when_full() {
     assert_eq!(bank.len(), 3);
     assert!(bank.is_full());
     assert_eq!(bank.insert(4), Err(BankFull));
-    assert_eq!(bank.insert(u64::MAX), Err(BankFull));
+    assert_eq!(bank.insert(Rank::MAX), Err(BankFull));
     // Full, but already there: not an error.
     assert_eq!(bank.insert(3), Ok(false));
     assert_eq!(bank.len(), 3);
@@ -413,7 +414,7 @@ fn bank_matches_a_reference_set_for_random_inserts() {
     let mut bank: ModelBank<256> = ModelBank::new();
     let mut reference = BTreeSet::new();
     for _ in 0..1000 {
-        let rank = below(&mut rng, 400) as u64;
+        let rank = below(&mut rng, 400) as Rank;
         let added = bank.insert(rank);
         if reference.contains(&rank) {
             assert_eq!(added, Ok(false));

@@ -80,7 +80,7 @@
 //! Not here: the schedule of iterations and when a run stops
 //! ([`crate::identify`]).
 
-use crate::capacity::{MAX_ARMS, MAX_CAPSULES, MAX_MODULES};
+use crate::capacity::{MAX_ARMS, MAX_CAPSULES, MAX_MODULES, Rank};
 use crate::collision::ScreenedWorld;
 use crate::collision::{capsules_touch, capsules_touch_within};
 use crate::geometry::Pose;
@@ -181,7 +181,7 @@ struct Factor {
     offset: usize,
     size: usize,
     /// What one step of this arm's digit adds to the model's rank.
-    weight: u64,
+    weight: Rank,
     /// The fewest mismatches of a live candidate, and the first with it.
     best: u8,
     best_index: usize,
@@ -474,52 +474,61 @@ impl<T: Scores> Exact<T> {
         }
     }
 
-    /// Zero scores for every candidate of `space`; `false` (and nothing
-    /// usable) when it is not a product over the robot's arms or has more
-    /// candidates over all arms than `T` holds.
-    pub(crate) fn init<S: ModelSpace>(&mut self, space: &S, robot: &Robot) -> bool {
-        let params = self.params;
+    /// Whether [`Exact::init`] sets up `space` with `params`: it is a
+    /// product over the robot's arms, `T` holds its candidates over all
+    /// arms, and keeps the tests if an arm is to be sampled. Checked
+    /// without building anything.
+    pub(crate) fn fits<S: ModelSpace>(space: &S, robot: &Robot, params: &ExactParams) -> bool {
         let sizes = space.arm_sizes();
         if sizes.len() != robot.arms().len() || params.check().is_err() {
             return false;
         }
-        let Some(total) = sizes
+        let total = sizes
             .iter()
-            .try_fold(0u64, |sum, &size| sum.checked_add(size))
-        else {
-            return false;
-        };
-        if sizes.iter().try_fold(1u64, |p, &s| p.checked_mul(s)) != Some(space.size()) {
+            .try_fold(0 as Rank, |sum, &size| sum.checked_add(size));
+        let sampled = sizes
+            .iter()
+            .any(|&size| size > params.sampled_above as Rank);
+        sizes.iter().try_fold(1 as Rank, |p, &s| p.checked_mul(s)) == Some(space.size())
+            && total.is_some_and(|total| total <= T::CAPACITY as Rank)
+            && (T::KEEPS_HISTORY || !sampled)
+    }
+
+    /// Zero scores for every candidate of `space`; `false` (and nothing
+    /// usable) unless [`Exact::fits`].
+    pub(crate) fn init<S: ModelSpace>(&mut self, space: &S, robot: &Robot) -> bool {
+        let params = self.params;
+        if !Self::fits(space, robot, &params) {
             return false;
         }
+        let sizes = space.arm_sizes();
         self.factors.clear();
         let mut offset = 0;
         for (a, &size) in sizes.iter().enumerate() {
-            let weight = sizes.iter().skip(a + 1).product::<u64>();
+            let weight = sizes.iter().skip(a + 1).product::<Rank>();
+            let Ok(size) = usize::try_from(size) else {
+                return false;
+            };
             let factor = Factor {
                 offset,
-                size: size as usize,
+                size,
                 weight,
                 best: 0,
                 best_index: 0,
                 dropped: 0,
                 unscored: 0,
-                sampled: size > params.sampled_above as u64,
+                sampled: size > params.sampled_above,
                 closed: false,
             };
             if self.factors.push(factor).is_err() {
                 return false;
             }
-            offset += size as usize;
+            offset += size;
         }
-        // `offset` wraps where `usize` cannot count the candidates.
-        if usize::try_from(total) != Ok(offset) || !self.scores.reset(offset, 0) {
+        if !self.scores.reset(offset, 0) {
             return false;
         }
         for factor in self.factors.iter().filter(|f| f.sampled) {
-            if !T::KEEPS_HISTORY {
-                return false;
-            }
             let stride = factor.size.div_ceil(params.sample_start).max(1);
             let arm = factor.offset..factor.offset + factor.size;
             for (i, score) in self
@@ -677,16 +686,16 @@ impl<T: Scores> Exact<T> {
     /// The models that differ from [`Exact::best`] in one arm's candidate
     /// and have as few mismatches: those the tests could not tell from it.
     pub fn tied<'s, S: ModelSpace>(&'s self, space: &'s S) -> impl Iterator<Item = Model> + 's {
-        let best: u64 = self
+        let best: Rank = self
             .factors
             .iter()
-            .map(|f| f.best_index as u64 * f.weight)
+            .map(|f| f.best_index as Rank * f.weight)
             .sum();
         self.factors.iter().flat_map(move |factor| {
-            let others = best - factor.best_index as u64 * factor.weight;
+            let others = best - factor.best_index as Rank * factor.weight;
             self.levels(factor)
                 .filter(move |&(i, d)| d == 0 && i != factor.best_index)
-                .filter_map(move |(i, _)| space.unrank(others + i as u64 * factor.weight))
+                .filter_map(move |(i, _)| space.unrank(others + i as Rank * factor.weight))
         })
     }
 
@@ -698,7 +707,7 @@ impl<T: Scores> Exact<T> {
             return false;
         };
         self.factors.iter().all(|factor| {
-            let index = (rank / factor.weight.max(1)) % factor.size.max(1) as u64;
+            let index = (rank / factor.weight.max(1)) % factor.size.max(1) as Rank;
             self.scores
                 .as_slice()
                 .get(factor.offset + index as usize)
@@ -726,7 +735,7 @@ impl<T: Scores> Exact<T> {
         let rank = self
             .factors
             .iter()
-            .map(|f| f.best_index as u64 * f.weight)
+            .map(|f| f.best_index as Rank * f.weight)
             .sum();
         space.unrank(rank)
     }
@@ -739,7 +748,7 @@ impl<T: Scores> Exact<T> {
         arm: usize,
         index: usize,
     ) -> Slice {
-        let model = space.unrank(index as u64 * factor.weight);
+        let model = space.unrank(index as Rank * factor.weight);
         let range = robot.arms().get(arm).map_or(0..0, Arm::positions);
         model
             .as_ref()

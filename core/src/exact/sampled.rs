@@ -18,6 +18,7 @@ use super::{
     predict_path,
 };
 use super::{DROPPED, MOST_MISMATCHES, Scores, slices::ArmSlices};
+use crate::capacity::Rank;
 use crate::collision::ScreenedWorld;
 use crate::kinematics::{Arm, Axis, Model, Robot};
 use crate::random::below;
@@ -65,7 +66,7 @@ impl<T: Scores> Exact<T> {
                 closed = false;
                 break;
             }
-            let Some(model) = space.unrank(index as u64 * factor.weight) else {
+            let Some(model) = space.unrank(index as Rank * factor.weight) else {
                 continue;
             };
             if batch.len() > MAX_SAMPLE / 2 {

@@ -23,6 +23,8 @@ pub struct Recorded {
 /// One byte per candidate, empty until [`Scores::reset`], and optionally
 /// the tests made since.
 pub trait Scores: Default {
+    /// The most bytes [`Scores::reset`] holds.
+    const CAPACITY: usize;
     /// Holds `len` bytes, each `value`, and no tests, from now on; `false`,
     /// and holds nothing, when it cannot hold that many.
     fn reset(&mut self, len: usize, value: u8) -> bool;
@@ -49,6 +51,8 @@ pub trait Scores: Default {
 pub type InlineScores<const N: usize> = heapless::Vec<u8, N>;
 
 impl<const N: usize> Scores for heapless::Vec<u8, N> {
+    const CAPACITY: usize = N;
+
     fn reset(&mut self, len: usize, value: u8) -> bool {
         self.clear();
         self.resize(len, value).is_ok()

@@ -1,4 +1,5 @@
 use super::*;
+use crate::capacity::Rank;
 use crate::evolve::EvolutionParams;
 use crate::identify::{Action, Identifier, Params, StopReason, StopRule, Strategy};
 use crate::plant::Plant;
@@ -98,9 +99,9 @@ fn run_order_with<T: Scores>(
 fn identifies_every_order_of_arm4_without_the_truth() {
     let space = OrderSpace::new(&testing::arm4()).unwrap();
     let mut tests = std::vec::Vec::new();
-    for rank in 0..space.size() {
+    for (seed, rank) in (0..space.size()).enumerate() {
         let truth = space.unrank(rank).unwrap();
-        let outcome = run_arm4(truth, rank);
+        let outcome = run_arm4(truth, seed as u64);
         assert_eq!(outcome.strategy, Strategy::Exact);
         assert_eq!(outcome.reason, StopReason::Confident, "truth {truth}");
         assert_eq!(outcome.fittest, truth, "truth {truth}");
@@ -123,6 +124,7 @@ struct KeptScores {
 }
 
 impl Scores for KeptScores {
+    const CAPACITY: usize = usize::MAX;
     const KEEPS_HISTORY: bool = true;
 
     fn reset(&mut self, len: usize, value: u8) -> bool {
@@ -174,9 +176,9 @@ fn a_sampled_arm_is_identified_from_a_few_candidates_and_their_neighbours() {
     let start = Exact::<KeptScores>::new(&space, &robot, exact).unwrap();
     assert_eq!((start.candidates(), start.live()), (3, 3));
     assert!(!start.confident());
-    for rank in 0..space.size() {
+    for (seed, rank) in (0..space.size()).enumerate() {
         let truth = space.unrank(rank).unwrap();
-        let outcome = sampled_arm4(true, truth, rank);
+        let outcome = sampled_arm4(true, truth, seed as u64);
         assert_eq!(outcome.strategy, Strategy::Exact);
         assert_eq!(outcome.reason, StopReason::Confident, "truth {truth}");
         assert_eq!(outcome.fittest, truth, "truth {truth}");
@@ -389,7 +391,7 @@ fn the_models_tied_with_the_best_differ_from_it_in_one_arm() {
     exact.rescore(1);
     let best = exact.best(&space).unwrap();
     assert_eq!(space.rank(&best), Some(6 + 2));
-    let tied: std::vec::Vec<u64> = exact
+    let tied: std::vec::Vec<Rank> = exact
         .tied(&space)
         .map(|m| space.rank(&m).unwrap())
         .collect();
@@ -499,8 +501,8 @@ fn identifies_the_orders_of_three_arms() {
     let space = OrderSpace::new(&robot).unwrap();
     assert_eq!(space.arm_sizes().as_slice(), &[24, 24, 24]);
     // Six truths spread over the 24^3 ranks, every arm's digit changing.
-    for k in 0..6 {
-        let truth = space.unrank(k * 5_000 % space.size()).unwrap();
+    for k in 0..6u64 {
+        let truth = space.unrank(Rank::from(k) * 5_000 % space.size()).unwrap();
         let outcome = run_order::<72>(&robot, &world, truth, k);
         assert_eq!(outcome.strategy, Strategy::Exact);
         assert_eq!(outcome.reason, StopReason::Confident, "truth {truth}");

@@ -1,4 +1,5 @@
 use super::*;
+use crate::capacity::Rank;
 use crate::evolve::EvolutionParams;
 use crate::exact::{ExactParams, InlineScores};
 use crate::kinematics::Axis;
@@ -426,7 +427,7 @@ fn the_whole_space_fits_in_the_first_population() {
     .unwrap();
     let mut ranks = identifier.population().ranks().to_vec();
     ranks.sort_unstable();
-    assert_eq!(ranks, (0..24).collect::<Vec<u64>>());
+    assert_eq!(ranks, (0..24).collect::<Vec<Rank>>());
 }
 
 #[test]

@@ -1,4 +1,5 @@
 use super::*;
+use crate::capacity::Rank;
 use crate::geometry::{Point, Pose, Sphere};
 use crate::kinematics::Axis;
 use crate::space::OrderSpace;
@@ -365,7 +366,7 @@ fn draw_truth_returns_models_free_at_the_start() {
         })
         .find(|start| {
             let n = colliding_at(start, &mut scratch);
-            n > 0 && n < space.size()
+            n > 0 && Rank::from(n) < space.size()
         })
         .expect("a start where some, not all, models collide");
     for _ in 0..100 {

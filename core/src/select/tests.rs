@@ -1,4 +1,5 @@
 use super::*;
+use crate::capacity::Rank;
 use crate::geometry::{HalfSpace, Pose, Vector};
 use crate::kinematics::{Axis, Model, Slot};
 use crate::random::uniform;
@@ -29,7 +30,7 @@ fn about(axis: Axis) -> Model {
 fn population(axes: &[Axis], h: &[f32]) -> Population<P> {
     let mut population = Population::new();
     for (rank, &axis) in axes.iter().enumerate() {
-        assert!(population.push(about(axis), rank as u64));
+        assert!(population.push(about(axis), rank as Rank));
     }
     let mut left = h.to_vec();
     while left.iter().any(|&e| e > 0.0) {
@@ -357,7 +358,7 @@ fn predictions_are_fractions_of_the_samples() {
     let space = crate::space::OrderSpace::new(&robot).unwrap();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(4);
     let mut population: Population<P> = Population::new();
-    for rank in 0..P as u64 {
+    for rank in 0..P as Rank {
         population.push(
             crate::space::ModelSpace::unrank(&space, rank * 131).unwrap(),
             rank,

@@ -1,5 +1,5 @@
 use super::{ModelSpace, SpaceError};
-use crate::capacity::MAX_ARMS;
+use crate::capacity::{MAX_ARMS, Rank};
 use crate::kinematics::{Axis, Model, Robot};
 use crate::random::{below, chance};
 use rand_core::Rng;
@@ -14,7 +14,7 @@ pub struct AxesSpace {
     /// Bit `p` set: position `p`'s axis is known (its nominal axis).
     known: u32,
     unknown: usize,
-    size: u64,
+    size: Rank,
     /// Unknown axes on each arm.
     unknown_per_arm: heapless::Vec<u32, MAX_ARMS>,
     mutation_rate: f32,
@@ -35,7 +35,7 @@ impl AxesSpace {
         if unknown == 0 {
             return Err(SpaceError::Empty);
         }
-        let size = 3u64
+        let size = Rank::from(3u8)
             .checked_pow(unknown as u32)
             .ok_or(SpaceError::TooLarge)?;
         let unknown_per_arm = robot
@@ -72,7 +72,7 @@ impl AxesSpace {
 }
 
 impl ModelSpace for AxesSpace {
-    fn size(&self) -> u64 {
+    fn size(&self) -> Rank {
         self.size
     }
 
@@ -102,11 +102,11 @@ impl ModelSpace for AxesSpace {
     }
 
     /// Base 3, first unknown position most significant.
-    fn rank(&self, model: &Model) -> Option<u64> {
+    fn rank(&self, model: &Model) -> Option<Rank> {
         if model.len() != self.nominal.len() {
             return None;
         }
-        let mut rank = 0u64;
+        let mut rank: Rank = 0;
         for (position, (slot, nominal)) in
             model.slots().iter().zip(self.nominal.slots()).enumerate()
         {
@@ -118,13 +118,13 @@ impl ModelSpace for AxesSpace {
                     return None;
                 }
             } else {
-                rank = rank * 3 + slot.axis.index() as u64;
+                rank = rank * 3 + slot.axis.index() as Rank;
             }
         }
         Some(rank)
     }
 
-    fn unrank(&self, rank: u64) -> Option<Model> {
+    fn unrank(&self, rank: Rank) -> Option<Model> {
         if rank >= self.size {
             return None;
         }
@@ -143,10 +143,10 @@ impl ModelSpace for AxesSpace {
         model.count_differing(reference, |a, b| a.axis == b.axis)
     }
 
-    fn arm_sizes(&self) -> heapless::Vec<u64, MAX_ARMS> {
+    fn arm_sizes(&self) -> heapless::Vec<Rank, MAX_ARMS> {
         self.unknown_per_arm
             .iter()
-            .map(|&n| 3u64.saturating_pow(n))
+            .map(|&n| Rank::from(3u8).saturating_pow(n))
             .collect()
     }
 }

@@ -11,7 +11,7 @@ mod order;
 pub use axes::AxesSpace;
 pub use order::OrderSpace;
 
-use crate::capacity::MAX_ARMS;
+use crate::capacity::{MAX_ARMS, Rank};
 #[cfg(test)]
 use crate::kinematics::Axis;
 use crate::kinematics::Model;
@@ -20,7 +20,7 @@ use rand_core::Rng;
 /// Why a model space could not be built for a robot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum SpaceError {
-    /// The number of models does not fit in a `u64` rank.
+    /// The number of models does not fit in a [`Rank`].
     TooLarge,
     /// A known axis names a position the robot does not have.
     UnknownPosition { position: usize },
@@ -33,7 +33,9 @@ pub enum SpaceError {
 impl core::fmt::Display for SpaceError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         match self {
-            SpaceError::TooLarge => f.write_str("the model space has more than 2^64 models"),
+            SpaceError::TooLarge => {
+                write!(f, "the model space has more than 2^{} models", Rank::BITS)
+            }
             SpaceError::UnknownPosition { position } => {
                 write!(f, "chain position {position} does not exist")
             }
@@ -55,7 +57,7 @@ fn check_mutation_rate(rate: f32) -> Result<f32, SpaceError> {
 /// A discrete set of candidate models.
 pub trait ModelSpace {
     /// How many models there are: M.
-    fn size(&self) -> u64;
+    fn size(&self) -> Rank;
 
     /// How many elements a model has that can be wrong (for `h_abs`).
     fn elements(&self) -> usize;
@@ -68,10 +70,10 @@ pub trait ModelSpace {
     fn mutate(&self, parent: &Model, rng: &mut dyn Rng) -> Model;
 
     /// The rank of `model` in `0..size()`; `None` if it is not in the space.
-    fn rank(&self, model: &Model) -> Option<u64>;
+    fn rank(&self, model: &Model) -> Option<Rank>;
 
     /// The model of rank `rank`; `None` for `rank >= size()`.
-    fn unrank(&self, rank: u64) -> Option<Model>;
+    fn unrank(&self, rank: Rank) -> Option<Model>;
 
     /// `h_abs`: how many elements of `model` differ from `reference`.
     fn wrong_elements(&self, model: &Model, reference: &Model) -> usize;
@@ -79,7 +81,7 @@ pub trait ModelSpace {
     /// The space as a product over the robot's arms: the number of choices
     /// of each arm, in arm order. The rank is their mixed radix, first arm
     /// most significant, and the slots of an arm depend on its digit alone.
-    fn arm_sizes(&self) -> heapless::Vec<u64, MAX_ARMS>;
+    fn arm_sizes(&self) -> heapless::Vec<Rank, MAX_ARMS>;
 }
 
 #[cfg(test)]

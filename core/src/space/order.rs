@@ -1,5 +1,5 @@
 use super::{ModelSpace, SpaceError};
-use crate::capacity::{MAX_ARMS, MAX_MODULES};
+use crate::capacity::{MAX_ARMS, MAX_MODULES, Rank};
 use crate::kinematics::{Model, Robot};
 use crate::random::{below, chance};
 use rand_core::Rng;
@@ -14,7 +14,7 @@ pub struct OrderSpace {
     nominal: Model,
     /// (first position, length) of each arm.
     arms: heapless::Vec<(usize, usize), MAX_ARMS>,
-    size: u64,
+    size: Rank,
     mutation_rate: f32,
 }
 
@@ -25,11 +25,13 @@ fn factorial(n: usize) -> Option<u64> {
 impl OrderSpace {
     pub fn new(robot: &Robot) -> Result<Self, SpaceError> {
         let mut arms = heapless::Vec::new();
-        let mut size: u64 = 1;
+        let mut size: Rank = 1;
         for arm in robot.arms() {
             let (first, len) = (usize::from(arm.first), usize::from(arm.len));
             let count = factorial(len).ok_or(SpaceError::TooLarge)?;
-            size = size.checked_mul(count).ok_or(SpaceError::TooLarge)?;
+            size = size
+                .checked_mul(Rank::from(count))
+                .ok_or(SpaceError::TooLarge)?;
             // A robot has at most MAX_ARMS arms, so this is never refused.
             arms.push((first, len)).map_err(|_| SpaceError::TooLarge)?;
         }
@@ -71,7 +73,7 @@ impl OrderSpace {
 }
 
 impl ModelSpace for OrderSpace {
-    fn size(&self) -> u64 {
+    fn size(&self) -> Rank {
         self.size
     }
 
@@ -116,11 +118,11 @@ impl ModelSpace for OrderSpace {
     }
 
     /// Mixed radix over arms of each arm's Lehmer code.
-    fn rank(&self, model: &Model) -> Option<u64> {
+    fn rank(&self, model: &Model) -> Option<Rank> {
         if model.len() != self.nominal.len() {
             return None;
         }
-        let mut rank: u64 = 0;
+        let mut rank: Rank = 0;
         for &(first, len) in &self.arms {
             let arm = model.slots().get(first..first + len)?;
             let mut seen = [false; MAX_MODULES];
@@ -138,12 +140,14 @@ impl ModelSpace for OrderSpace {
                 *seen.get_mut(local)? = true;
                 code = code * (len - i) as u64 + smaller_unseen;
             }
-            rank = rank.checked_mul(factorial(len)?)?.checked_add(code)?;
+            rank = rank
+                .checked_mul(Rank::from(factorial(len)?))?
+                .checked_add(Rank::from(code))?;
         }
         Some(rank)
     }
 
-    fn unrank(&self, rank: u64) -> Option<Model> {
+    fn unrank(&self, rank: Rank) -> Option<Model> {
         if rank >= self.size {
             return None;
         }
@@ -151,8 +155,13 @@ impl ModelSpace for OrderSpace {
         let mut rest = rank;
         // Arms were combined first-major: peel off the last arm first.
         for &(first, len) in self.arms.iter().rev() {
-            let count = factorial(len)?;
-            let mut code = rest % count;
+            let count = Rank::from(factorial(len)?);
+            // Below one arm's factorial, which is a u64.
+            #[allow(
+                clippy::useless_conversion,
+                reason = "a Rank is a u64 without large-robots"
+            )]
+            let mut code = u64::try_from(rest % count).ok()?;
             rest /= count;
             // Digits of the Lehmer code, last position first.
             let mut digits = [0usize; MAX_MODULES];
@@ -179,10 +188,10 @@ impl ModelSpace for OrderSpace {
         model.count_differing(reference, |a, b| a.module == b.module)
     }
 
-    fn arm_sizes(&self) -> heapless::Vec<u64, MAX_ARMS> {
+    fn arm_sizes(&self) -> heapless::Vec<Rank, MAX_ARMS> {
         self.arms
             .iter()
-            .map(|&(_, len)| factorial(len).unwrap_or(u64::MAX))
+            .map(|&(_, len)| factorial(len).map_or(Rank::MAX, Rank::from))
             .collect()
     }
 }

@@ -1,4 +1,5 @@
 use super::*;
+use crate::capacity::Rank;
 use crate::testing;
 use rand_core::SeedableRng;
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -29,6 +30,29 @@ fn order_space_of_two_arms_has_n_factorial_squared_models() {
     assert_eq!(space.size(), 5040 * 5040);
     assert_eq!(space.elements(), 14);
     check_round_trips(&space, false);
+}
+
+/// (10!)³ orders: more than a u64 ranks, which a host's `Rank` holds.
+#[cfg(feature = "large-robots")]
+#[test]
+fn order_space_of_three_arms_of_ten_ranks_past_two_to_the_64() {
+    let robot = testing::robot(3, 10);
+    let space = OrderSpace::new(&robot).unwrap();
+    let per_arm: Rank = 3_628_800;
+    assert_eq!(space.size(), per_arm.pow(3));
+    assert!(space.size() > Rank::from(u64::MAX));
+    assert_eq!(space.arm_sizes().as_slice(), [per_arm; 3]);
+    check_round_trips(&space, false);
+    let last = space.unrank(space.size() - 1).unwrap();
+    assert_eq!(space.rank(&last), Some(space.size() - 1));
+    // The last order of every arm: its modules reversed.
+    for (position, slot) in last.slots().iter().enumerate() {
+        let arm_start = position / 10 * 10;
+        assert_eq!(
+            usize::from(slot.module),
+            arm_start + 9 - (position - arm_start)
+        );
+    }
 }
 
 #[test]
@@ -103,7 +127,7 @@ fn mutation_rates_outside_zero_to_one_are_refused() {
 fn axes_space_keeps_known_axes() {
     let robot = testing::robot(2, 7);
     let space = AxesSpace::new(&robot, &[0]).unwrap();
-    assert_eq!(space.size(), 3u64.pow(13));
+    assert_eq!(space.size(), Rank::from(3u8).pow(13));
     check_round_trips(&space, false);
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(5);
     let nominal = Model::nominal(&robot);
