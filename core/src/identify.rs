@@ -115,7 +115,9 @@ impl core::fmt::Display for Error {
             }
             Error::RanksTooWide { models } => write!(
                 f,
-                "the model bank's keys cannot hold the ranks of {models} models"
+                "the model bank's keys cannot hold the ranks of {models} models \
+                 (the paper's strategy ranks each model it examines; the exact \
+                 strategy, which scores each arm apart, does not)"
             ),
             Error::Parameter(parameter) => write!(f, "{parameter}"),
             Error::TruthNotInSpace => f.write_str("the true model is not in the model space"),
