@@ -292,9 +292,10 @@ impl<S: ModelSpace, const P: usize, const B: usize, T: Scores, K: BankKey>
         params.check_capacity(P, B, space.size())?;
         // The bank ranks models for the paper's strategy: where the exact
         // one runs, a space may have more models than its keys count.
-        let exact_runs =
-            params.strategy == Strategy::Exact && Exact::<T>::fits(&space, &robot, &params.exact);
-        if !exact_runs && !ModelBank::<B, K>::holds_ranks_of(space.size()) {
+        let ranked = ModelBank::<B, K>::holds_ranks_of(space.size())
+            || (params.strategy == Strategy::Exact
+                && Exact::<T>::fits(&space, &robot, &params.exact));
+        if !ranked {
             return Err(Error::RanksTooWide {
                 models: space.size(),
             });

@@ -477,7 +477,9 @@ impl<T: Scores> Exact<T> {
     /// Whether [`Exact::init`] sets up `space` with `params`: it is a
     /// product over the robot's arms, `T` holds its candidates over all
     /// arms, and keeps the tests if an arm is to be sampled. Checked
-    /// without building anything.
+    /// without building anything. Out of line: its frame is not added to
+    /// its callers'.
+    #[inline(never)]
     pub(crate) fn fits<S: ModelSpace>(space: &S, robot: &Robot, params: &ExactParams) -> bool {
         let sizes = space.arm_sizes();
         if sizes.len() != robot.arms().len() || params.check().is_err() {
