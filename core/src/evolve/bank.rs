@@ -13,18 +13,11 @@ impl core::fmt::Display for BankFull {
 
 /// How the bank stores one rank: `u64` for spaces of at most 2^64 models,
 /// `u32` halves the bank for spaces of at most 2^32 (Baxter's order has
-/// 25.4 million), and with the `large-robots` feature `u128` holds any
-/// [`Rank`].
+/// 25.4 million). A larger space (a [`Rank`] is a `u128` with the
+/// `large-robots` feature) runs the exact strategy, which needs no bank.
 pub trait BankKey: Copy + Ord + core::fmt::Debug {
     /// The key of `rank`, `None` when it does not fit.
     fn from_rank(rank: Rank) -> Option<Self>;
-}
-
-#[cfg(feature = "large-robots")]
-impl BankKey for u128 {
-    fn from_rank(rank: Rank) -> Option<Self> {
-        Some(rank)
-    }
 }
 
 impl BankKey for u64 {
