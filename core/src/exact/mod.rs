@@ -107,6 +107,12 @@ pub const MAX_CHECKS: usize = 256;
 const FOCUS_CANDIDATES: usize = 8;
 /// Configurations drawn to find one where the candidates left disagree.
 const FOCUS_DRAWS: usize = 32;
+/// Tests in a row a sampled arm's closed best survives before the arm is
+/// identified, each chosen to tell it from uniform draws of the arm: the
+/// closure is local, and an order the tests cannot tell from the best may
+/// lie where nothing was scored. A wrong best that a test tells from about
+/// half the draws survives it about half the time.
+const SAMPLED_CONFIRMATIONS: u8 = 8;
 /// Configurations drawn, each test, to find one that parts a tie of few.
 const BARREN_DRAWS: usize = 1024;
 /// Motions of an identified arm tried when no motion of the others is
@@ -192,6 +198,9 @@ struct Factor {
     /// Sampled: whether the last observation found every neighbour of the
     /// candidates that matter scored, and none of those new among them.
     closed: bool,
+    /// Sampled: tests in a row, since the arm closed, that its best
+    /// survived, each chosen to tell it from uniform draws of the arm.
+    confirmed: u8,
 }
 
 /// Marks a dropped candidate.
@@ -521,6 +530,7 @@ impl<T: Scores> Exact<T> {
                 unscored: 0,
                 sampled: size > params.sampled_above,
                 closed: false,
+                confirmed: 0,
             };
             if self.factors.push(factor).is_err() {
                 return false;
@@ -652,12 +662,32 @@ impl<T: Scores> Exact<T> {
     }
 
     fn arm_identified(&self, arm: usize) -> bool {
+        self.arm_likely(arm)
+            && self
+                .factors
+                .get(arm)
+                .is_some_and(|f| !f.sampled || f.confirmed >= SAMPLED_CONFIRMATIONS)
+    }
+
+    /// Whether arm `arm`'s best is identified among the candidates scored
+    /// (a sampled arm: and closed); a sampled arm is then confirmed
+    /// ([`SAMPLED_CONFIRMATIONS`]).
+    fn arm_likely(&self, arm: usize) -> bool {
         let arms = self.factors.len().max(1) as f32;
         let closed = self
             .factors
             .get(arm)
             .is_some_and(|f| !f.sampled || f.closed);
         closed && self.arm_posterior(arm) >= 1.0 - (1.0 - self.params.confidence) / arms
+    }
+
+    /// Whether arm `arm` is sampled, likely and not yet confirmed: its
+    /// tests are chosen against uniform draws of the arm.
+    fn confirming(&self, arm: usize) -> bool {
+        T::KEEPS_HISTORY
+            && self.factors.get(arm).is_some_and(|f| f.sampled)
+            && self.arm_likely(arm)
+            && !self.arm_identified(arm)
     }
 
     /// Whether every arm is identified: the confident rule.
@@ -769,6 +799,30 @@ impl<T: Scores> Exact<T> {
             .take_while(|&d| self.weight(d) >= floor)
             .last()
             .unwrap_or(0)
+    }
+
+    /// Arm `arm`'s best at level 0, then up to `limit - 1` uniform draws of
+    /// the arm, scored or not, each as if as likely: the candidates a
+    /// confirming test is chosen on ([`SAMPLED_CONFIRMATIONS`]).
+    fn best_and_draws(
+        &self,
+        arm: usize,
+        limit: usize,
+        rng: &mut dyn Rng,
+        out: &mut heapless::Vec<(usize, u8), MAX_SAMPLE>,
+    ) {
+        out.clear();
+        let Some(factor) = self.factors.get(arm) else {
+            return;
+        };
+        // `out` holds MAX_SAMPLE: never refused below that.
+        let _ = out.push((factor.best_index, 0));
+        while out.len() < limit.min(MAX_SAMPLE) {
+            let index = below(rng, factor.size.max(1));
+            if index != factor.best_index && out.push((index, 0)).is_err() {
+                break;
+            }
+        }
     }
 
     /// Up to `limit` of arm `arm`'s likeliest candidates, in index order,
@@ -951,7 +1005,11 @@ impl<T: Scores> Exact<T> {
             let Some(factor) = self.factors.get(arm) else {
                 continue;
             };
-            self.likeliest(arm, self.params.sample, rng, &mut sample);
+            if self.confirming(arm) {
+                self.best_and_draws(arm, self.params.sample, rng, &mut sample);
+            } else {
+                self.likeliest(arm, self.params.sample, rng, &mut sample);
+            }
             slices.clear();
             for &(index, _) in &sample {
                 // `sample` and `slices` hold MAX_SAMPLE each: never refused.
@@ -1369,6 +1427,8 @@ impl<T: Scores> Exact<T> {
             return;
         };
         let tied_before = self.tied_best(&factor);
+        // Whether this test was chosen to confirm the arm's best.
+        let confirming = self.confirming(arm);
         let screened = ScreenedWorld::new(world);
         let bounds = self.bounds(robot, arm);
         let mut chunk: heapless::Vec<usize, MAX_SAMPLE> = heapless::Vec::new();
@@ -1451,6 +1511,20 @@ impl<T: Scores> Exact<T> {
             // A store that keeps history is the condition of sampling.
             if self.scores.record(recorded) {
                 self.explore(space, robot, &screened, arm, rng);
+            }
+            // Confirmed once more if the same best, with no more
+            // mismatches, is still likely and closed; else from zero.
+            let likely = self.arm_likely(arm);
+            if let Some(after) = self.factors.get_mut(arm) {
+                let survived = confirming
+                    && likely
+                    && after.best_index == factor.best_index
+                    && after.best == factor.best;
+                after.confirmed = if survived {
+                    after.confirmed.saturating_add(1)
+                } else {
+                    0
+                };
             }
         }
     }

@@ -186,6 +186,62 @@ fn a_sampled_arm_is_identified_from_a_few_candidates_and_their_neighbours() {
     }
 }
 
+/// A sampled arm's closure is local: once likely and closed, its best is
+/// tested against uniform draws of the arm, and the arm is identified only
+/// after the best survived SAMPLED_CONFIRMATIONS such tests in a row.
+#[test]
+fn a_sampled_arm_is_identified_only_after_its_best_survived_the_confirming_tests() {
+    let (robot, world) = (testing::arm4(), testing::arm4_world());
+    let space = OrderSpace::new(&robot).unwrap();
+    let mut params = params(Strategy::Exact);
+    params.exact.sampled_above = 6;
+    params.exact.sample_start = 3;
+    let start = JointVector::zeros(robot.modules().len()).unwrap();
+    for (seed, rank) in (0..space.size()).enumerate() {
+        let truth = space.unrank(rank).unwrap();
+        let mut plant = Plant::new(
+            robot.clone(),
+            world.clone(),
+            truth,
+            start,
+            0.01,
+            SensorPdf::Uniform,
+            seed as u64,
+        )
+        .unwrap();
+        let mut identifier = Identifier::<OrderSpace, 12, 512, KeptScores>::new(
+            robot.clone(),
+            world.clone(),
+            space.clone(),
+            params,
+            start,
+            seed as u64,
+            None,
+        )
+        .unwrap();
+        // Confirming tests in a row just before the end.
+        let mut streak = 0;
+        let outcome = loop {
+            match identifier.next_action() {
+                Action::MoveTo(target) => {
+                    let exact = identifier.exact().unwrap();
+                    streak = if exact.confirming(0) { streak + 1 } else { 0 };
+                    assert!(!exact.confident(), "truth {truth}: confident while testing");
+                    let moved = plant.execute(&target);
+                    identifier.observe(moved.collided, &moved.reading).unwrap();
+                }
+                Action::Finished(outcome) => break outcome,
+            }
+        };
+        assert_eq!(outcome.reason, StopReason::Confident, "truth {truth}");
+        assert_eq!(outcome.fittest, truth, "truth {truth}");
+        assert!(
+            streak >= usize::from(SAMPLED_CONFIRMATIONS),
+            "truth {truth}: {streak} confirming tests before the end"
+        );
+    }
+}
+
 #[test]
 fn an_arm_is_sampled_only_with_a_store_that_keeps_the_tests() {
     let truth = OrderSpace::new(&testing::arm4())
