@@ -3,8 +3,10 @@
 //! `sample_start` of their candidates, evenly spaced in rank, are scored;
 //! after each test of such an arm, more of its candidates are scored on
 //! every test kept: the unscored neighbours of those that matter first,
-//! then uniform draws. The arm's best is identified only once every
-//! neighbour of those that matter has been scored.
+//! then uniform draws. The arm is closed once every neighbour of those
+//! that matter has been scored; [`super::Exact`] then confirms its best on
+//! tests chosen against uniform draws of the arm before the arm counts as
+//! identified.
 //!
 //! A neighbour differs from its candidate by one exchange within the arm:
 //! two slots swapped, one slot moved elsewhere in the arm, or one axis
