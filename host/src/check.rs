@@ -77,7 +77,8 @@ pub fn structural_warnings(problem: &Problem) -> Vec<String> {
     let robot = &setup.robot;
     let name = |m: usize| setup.module_names.get(m).map_or("?", String::as_str);
     let mut out = Vec::new();
-    let candidates: Rank = problem.space.arm_sizes().iter().sum();
+    let candidates =
+        (problem.space.arm_sizes().iter()).fold(0 as Rank, |sum, &size| sum.saturating_add(size));
     let exact = problem.algorithm.strategy == StrategyName::Exact;
     if exact && candidates > EXACT_CAPACITY as Rank {
         out.push(format!(
