@@ -146,25 +146,51 @@ fn each_trial_record_says_how_it_ended_after_how_many_tests_and_on_what() {
     assert_ne!(results[0].truth, results[1].truth, "premise: two truths");
 }
 
+/// The shipped configs/snake10.toml.
+#[allow(clippy::unwrap_used, reason = "a test helper: a panic fails its test")]
+fn snake10() -> String {
+    let configs = format!("{}/../configs", env!("CARGO_MANIFEST_DIR"));
+    std::fs::read_to_string(format!("{configs}/snake10.toml")).unwrap()
+}
+
+/// snake10-order.toml's problem on the robot `robot` (a TOML text),
+/// written as NAME.toml to a scratch directory and loaded from there.
+#[allow(clippy::unwrap_used, reason = "a test helper: a panic fails its test")]
+fn snake10_order_variant(name: &str, robot: &str) -> Result<Problem, String> {
+    let dir = std::env::temp_dir().join(format!("bodyschema-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let configs = format!("{}/../configs", env!("CARGO_MANIFEST_DIR"));
+    std::fs::write(dir.join(format!("{name}.toml")), robot).unwrap();
+    let order = std::fs::read_to_string(format!("{configs}/snake10-order.toml")).unwrap();
+    let problem_file = dir.join(format!("{name}-order.toml"));
+    std::fs::write(
+        &problem_file,
+        order.replace(
+            "robot = \"snake10.toml\"",
+            &format!("robot = \"{name}.toml\""),
+        ),
+    )
+    .unwrap();
+    let loaded = Problem::load(&problem_file.to_string_lossy()).map_err(|e| e.to_string());
+    std::fs::remove_dir_all(&dir).unwrap();
+    loaded
+}
+
 /// Three arms of 10 modules: (10!)³ ≈ 4.8 · 10¹⁹ orders, more than a
 /// `u64` ranks. The exact strategy still scores each arm apart, each
 /// sampled (every 111th of its 10! orders from the first test).
 #[test]
 fn three_arms_of_10_modules_are_identified_by_the_exact_strategy_each_arm_sampled() {
-    let dir = std::env::temp_dir().join(format!("bodyschema-tri10-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let configs = format!("{}/../configs", env!("CARGO_MANIFEST_DIR"));
-    let ten = std::fs::read_to_string(format!("{configs}/snake10.toml")).unwrap();
+    let ten = snake10();
     let (arm_start, obstacles_start) = (
         ten.find("[[arm]]").unwrap(),
         ten.find("[[obstacle]]").unwrap(),
     );
     let zeros = |n: usize| vec!["0.0"; n].join(", ");
-    let head = ten[..arm_start].replace(
+    let mut three = ten[..arm_start].replace(
         &format!("start = [{}]", zeros(10)),
         &format!("start = [{}]", zeros(30)),
     );
-    let mut three = head.clone();
     for (i, y) in ["-1.30", "0.00", "1.30"].iter().enumerate() {
         three += &ten[arm_start..obstacles_start]
             .replace("name = \"", &format!("name = \"t{i}_"))
@@ -175,16 +201,7 @@ fn three_arms_of_10_modules_are_identified_by_the_exact_strategy_each_arm_sample
     }
     three += &ten[obstacles_start..];
     assert_eq!(three.matches("[[arm.module]]").count(), 30);
-    std::fs::write(dir.join("tri10.toml"), three).unwrap();
-    let order = std::fs::read_to_string(format!("{configs}/snake10-order.toml")).unwrap();
-    std::fs::write(
-        dir.join("tri10-order.toml"),
-        order.replace("robot = \"snake10.toml\"", "robot = \"tri10.toml\""),
-    )
-    .unwrap();
-    let loaded = Problem::load(&dir.join("tri10-order.toml").to_string_lossy());
-    std::fs::remove_dir_all(&dir).unwrap();
-    let problem = loaded.unwrap_or_else(|e| panic!("{e}"));
+    let problem = snake10_order_variant("tri10", &three).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(problem.space.size(), 3_628_800u128.pow(3));
     let warnings = structural_warnings(&problem);
     assert!(
@@ -217,10 +234,7 @@ fn three_arms_of_10_modules_are_identified_by_the_exact_strategy_each_arm_sample
 /// of) the paper's strategy runs.
 #[test]
 fn one_arm_of_9_modules_is_scored_exactly_of_10_sampled_and_of_11_by_the_paper() {
-    let dir = std::env::temp_dir().join(format!("bodyschema-arm11-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let configs = format!("{}/../configs", env!("CARGO_MANIFEST_DIR"));
-    let ten = std::fs::read_to_string(format!("{configs}/snake10.toml")).unwrap();
+    let ten = snake10();
     let zeros = |n: usize| vec!["0.0"; n].join(", ");
     // An eleventh module, a pitch: TOML appends it to the arm's modules.
     let eleven = ten.replace(
@@ -231,15 +245,7 @@ fn one_arm_of_9_modules_is_scored_exactly_of_10_sampled_and_of_11_by_the_paper()
            next = { xyz = [0.0, 0.0, 0.08], rpy = [0.0, 0.0, 1.570796] }\n\
            capsules = [{ a = [0.0, 0.0, 0.0], b = [0.0, 0.0, 0.08], radius = 0.02 }]\n";
     assert_ne!(eleven, ten);
-    std::fs::write(dir.join("snake11.toml"), eleven).unwrap();
-    let order = std::fs::read_to_string(format!("{configs}/snake10-order.toml")).unwrap();
-    std::fs::write(
-        dir.join("snake11-order.toml"),
-        order.replace("robot = \"snake10.toml\"", "robot = \"snake11.toml\""),
-    )
-    .unwrap();
-    let eleven = Problem::load(&dir.join("snake11-order.toml").to_string_lossy());
-    std::fs::remove_dir_all(&dir).unwrap();
+    let eleven = snake10_order_variant("snake11", &eleven);
     let cases = [
         (
             problem("snake9-order.toml"),

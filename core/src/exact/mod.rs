@@ -801,9 +801,10 @@ impl<T: Scores> Exact<T> {
             .unwrap_or(0)
     }
 
-    /// Arm `arm`'s best at level 0, then up to `limit - 1` uniform draws of
-    /// the arm, scored or not, each as if as likely: the candidates a
-    /// confirming test is chosen on ([`SAMPLED_CONFIRMATIONS`]).
+    /// Arm `arm`'s best at level 0, then `limit - 1` uniform draws of the
+    /// arm (those that are not the best), scored or not, each as if as
+    /// likely: the candidates a confirming test is chosen on
+    /// ([`SAMPLED_CONFIRMATIONS`]).
     fn best_and_draws(
         &self,
         arm: usize,
@@ -817,10 +818,10 @@ impl<T: Scores> Exact<T> {
         };
         // `out` holds MAX_SAMPLE: never refused below that.
         let _ = out.push((factor.best_index, 0));
-        while out.len() < limit.min(MAX_SAMPLE) {
+        for _ in 1..limit.min(MAX_SAMPLE) {
             let index = below(rng, factor.size.max(1));
-            if index != factor.best_index && out.push((index, 0)).is_err() {
-                break;
+            if index != factor.best_index {
+                let _ = out.push((index, 0));
             }
         }
     }
