@@ -176,32 +176,12 @@ fn snake10_order_variant(name: &str, robot: &str) -> Result<Problem, String> {
     loaded
 }
 
-/// Three arms of 10 modules: (10!)³ ≈ 4.8 · 10¹⁹ orders, more than a
-/// `u64` ranks. The exact strategy still scores each arm apart, each
+/// Three arms of 10 modules (configs/tri10.toml): (10!)³ ≈ 4.8 · 10¹⁹
+/// orders, more than a `u64` ranks. The exact strategy still scores each arm apart, each
 /// sampled (every 111th of its 10! orders from the first test).
 #[test]
 fn three_arms_of_10_modules_are_identified_by_the_exact_strategy_each_arm_sampled() {
-    let ten = snake10();
-    let (arm_start, obstacles_start) = (
-        ten.find("[[arm]]").unwrap(),
-        ten.find("[[obstacle]]").unwrap(),
-    );
-    let zeros = |n: usize| vec!["0.0"; n].join(", ");
-    let mut three = ten[..arm_start].replace(
-        &format!("start = [{}]", zeros(10)),
-        &format!("start = [{}]", zeros(30)),
-    );
-    for (i, y) in ["-1.30", "0.00", "1.30"].iter().enumerate() {
-        three += &ten[arm_start..obstacles_start]
-            .replace("name = \"", &format!("name = \"t{i}_"))
-            .replace(
-                "mount = { xyz = [0.0, 0.0, 0.10]",
-                &format!("mount = {{ xyz = [0.0, {y}, 0.10]"),
-            );
-    }
-    three += &ten[obstacles_start..];
-    assert_eq!(three.matches("[[arm.module]]").count(), 30);
-    let problem = snake10_order_variant("tri10", &three).unwrap_or_else(|e| panic!("{e}"));
+    let problem = problem("tri10-order.toml");
     assert_eq!(problem.space.size(), 3_628_800u128.pow(3));
     let warnings = structural_warnings(&problem);
     assert!(
