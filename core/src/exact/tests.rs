@@ -62,6 +62,19 @@ fn run_order_with<T: Scores>(
     seed: u64,
     params: Params,
 ) -> crate::identify::Outcome {
+    run_order_watched::<T>(robot, world, truth, seed, params, |_| {})
+}
+
+/// [`run_order_with`], calling `before_each` with the exact strategy's
+/// state before each test is made.
+fn run_order_watched<T: Scores>(
+    robot: &Robot,
+    world: &World,
+    truth: Model,
+    seed: u64,
+    params: Params,
+    mut before_each: impl FnMut(&Exact<T>),
+) -> crate::identify::Outcome {
     let start = JointVector::zeros(robot.modules().len()).unwrap();
     let space = OrderSpace::new(robot).unwrap();
     let mut plant = Plant::new(
@@ -87,6 +100,9 @@ fn run_order_with<T: Scores>(
     loop {
         match identifier.next_action() {
             Action::MoveTo(target) => {
+                if let Some(exact) = identifier.exact() {
+                    before_each(exact);
+                }
                 let moved = plant.execute(&target);
                 identifier.observe(moved.collided, &moved.reading).unwrap();
             }
@@ -196,43 +212,15 @@ fn a_sampled_arm_is_identified_only_after_its_best_survived_the_confirming_tests
     let mut params = params(Strategy::Exact);
     params.exact.sampled_above = 6;
     params.exact.sample_start = 3;
-    let start = JointVector::zeros(robot.modules().len()).unwrap();
     for (seed, rank) in (0..space.size()).enumerate() {
         let truth = space.unrank(rank).unwrap();
-        let mut plant = Plant::new(
-            robot.clone(),
-            world.clone(),
-            truth,
-            start,
-            0.01,
-            SensorPdf::Uniform,
-            seed as u64,
-        )
-        .unwrap();
-        let mut identifier = Identifier::<OrderSpace, 12, 512, KeptScores>::new(
-            robot.clone(),
-            world.clone(),
-            space.clone(),
-            params,
-            start,
-            seed as u64,
-            None,
-        )
-        .unwrap();
         // Confirming tests in a row just before the end.
         let mut streak = 0;
-        let outcome = loop {
-            match identifier.next_action() {
-                Action::MoveTo(target) => {
-                    let exact = identifier.exact().unwrap();
-                    streak = if exact.confirming(0) { streak + 1 } else { 0 };
-                    assert!(!exact.confident(), "truth {truth}: confident while testing");
-                    let moved = plant.execute(&target);
-                    identifier.observe(moved.collided, &moved.reading).unwrap();
-                }
-                Action::Finished(outcome) => break outcome,
-            }
-        };
+        let outcome =
+            run_order_watched::<KeptScores>(&robot, &world, truth, seed as u64, params, |exact| {
+                streak = if exact.confirming(0) { streak + 1 } else { 0 };
+                assert!(!exact.confident(), "truth {truth}: confident while testing");
+            });
         assert_eq!(outcome.reason, StopReason::Confident, "truth {truth}");
         assert_eq!(outcome.fittest, truth, "truth {truth}");
         assert!(
