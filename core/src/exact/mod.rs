@@ -685,9 +685,11 @@ impl<T: Scores> Exact<T> {
     /// tests are chosen against uniform draws of the arm.
     fn confirming(&self, arm: usize) -> bool {
         T::KEEPS_HISTORY
-            && self.factors.get(arm).is_some_and(|f| f.sampled)
+            && self
+                .factors
+                .get(arm)
+                .is_some_and(|f| f.sampled && f.confirmed < SAMPLED_CONFIRMATIONS)
             && self.arm_likely(arm)
-            && !self.arm_identified(arm)
     }
 
     /// Whether every arm is identified: the confident rule.
