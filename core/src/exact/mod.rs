@@ -60,10 +60,12 @@
 //! that changes the tie), the candidates left are [`Exact::stuck`]:
 //! indistinguishable by contact. Sooner, after `barren_patience` such
 //! tests for each arm of the robot, when at each of them every open arm's
-//! best was a tie of few candidates and none of up to 1,024 uniform
-//! configurations of the robot parted it (one pose of a tied candidate for
-//! each candidate path the test judged, the other arms held in their best
-//! models): twins that touch alike wherever they are posed.
+//! best was a tie, among at most 8 candidates judged or the only ones
+//! judged, and none of up to 1,024 uniform configurations of the robot
+//! parted it (one pose of a tied candidate for each candidate path the
+//! test judged, the other arms held in their best models; a tie too large
+//! for 64 of them is not called barren): twins that touch alike wherever
+//! they are posed.
 //!
 //! Memory: one byte per candidate of every arm (10,080 for the Baxter
 //! order problem, 2,916 for its axes), in a [`Scores`] store, plus which still
@@ -113,8 +115,11 @@ const FOCUS_DRAWS: usize = 32;
 /// lie where nothing was scored. A wrong best that a test tells from about
 /// half the draws survives it about half the time.
 const SAMPLED_CONFIRMATIONS: u8 = 8;
-/// Configurations drawn, each test, to find one that parts a tie of few.
+/// Most configurations drawn, each test, to find one that parts a tie.
 const BARREN_DRAWS: usize = 1024;
+/// The fewest configurations drawn for a tie, each test, for it to be
+/// called barren: a larger tie is not.
+const MIN_BARREN_DRAWS: usize = 64;
 /// Motions of an identified arm tried when no motion of the others is
 /// informative ([`Exact::reposition`]).
 const REPOSITIONS: usize = 16;
@@ -153,9 +158,10 @@ pub struct ExactParams {
     /// remaining candidates are reported indistinguishable.
     pub patience: u32,
     /// The same, for each arm of the robot, for tests in a row at which
-    /// every open arm's best was a tie of few candidates that none of up to
-    /// 1,024 uniform configurations of the robot parted: candidates that
-    /// touch alike wherever they are posed.
+    /// every open arm's best was a tie (among at most 8 candidates judged,
+    /// or the only ones judged and at most 32 on the host's defaults) that
+    /// none of up to 1,024 uniform configurations of the robot parted:
+    /// candidates that touch alike wherever they are posed.
     pub barren_patience: u32,
     /// An arm with more candidates than this is sampled (when the store
     /// keeps the tests made: only some of its candidates are scored).
@@ -442,7 +448,7 @@ pub struct Exact<T> {
     /// relevant candidates apart.
     uninformative: u32,
     /// Of those, the last tests in a row that were barren: every open arm's
-    /// best a tie of few, and no configuration drawn parted it.
+    /// best a tie, and no configuration drawn parted it.
     barren: u32,
     /// Whether the last selection found, or could not rule out, a
     /// configuration that parts a tie of an open arm's best.
@@ -1122,10 +1128,10 @@ impl<T: Scores> Exact<T> {
                     best_turn = turn;
                 }
             }
-            // Whether this arm's best is a tie of few that no configuration
-            // parts (the slices and the posed still arms are scratch from here on).
+            // Whether this arm's best is a tie that no configuration parts
+            // (the slices and the posed still arms are scratch from here on).
             if !self.tie_may_part {
-                self.tie_may_part = !(focused && best_tied(&sample))
+                self.tie_may_part = !self.tie_may_be_barren(factor, &sample, budget)
                     || self.tie_parts(
                         space,
                         &bounds,
@@ -1174,6 +1180,20 @@ impl<T: Scores> Exact<T> {
         }
         best.gain = best.gain.max(0.0);
         best
+    }
+
+    /// Whether arm `factor`'s best is a tie that [`Exact::tie_parts`] may
+    /// call barren: of two or more, all of them in `sample`, among at most
+    /// [`FOCUS_CANDIDATES`] candidates judged or the only ones judged (a tie
+    /// beside candidates still being told apart may part along a path where
+    /// no single configuration drawn does), and few enough to be posed at
+    /// [`MIN_BARREN_DRAWS`] configurations within `poses`.
+    fn tie_may_be_barren(&self, factor: &Factor, sample: &[(usize, u8)], poses: usize) -> bool {
+        let tied = sample.iter().filter(|&&(_, level)| level == 0).count();
+        tied >= 2
+            && (sample.len() <= FOCUS_CANDIDATES || tied == sample.len())
+            && tied.saturating_mul(MIN_BARREN_DRAWS) <= poses
+            && tied == self.tied_best(factor)
     }
 
     /// Whether any of up to [`BARREN_DRAWS`] uniform configurations of the
@@ -1650,12 +1670,6 @@ fn disagree_at(
         verdicts,
     );
     verdicts.contains(&Verdict::Touches) && verdicts.contains(&Verdict::Free)
-}
-
-/// Whether two or more of `sample` (candidates and their levels) are the
-/// best (level 0).
-fn best_tied(sample: &[(usize, u8)]) -> bool {
-    sample.iter().filter(|&&(_, level)| level == 0).count() >= 2
 }
 
 /// `q0` with arm `arm`'s joints drawn uniformly within their limits.

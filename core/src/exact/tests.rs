@@ -62,21 +62,23 @@ fn run_order_with<T: Scores>(
     seed: u64,
     params: Params,
 ) -> crate::identify::Outcome {
-    run_order_watched::<T>(robot, world, truth, seed, params, |_| {})
+    let space = OrderSpace::new(robot).unwrap();
+    run_watched::<_, T>(robot, world, space, truth, seed, params, |_| {})
 }
 
-/// [`run_order_with`], calling `before_each` with the exact strategy's
-/// state before each test is made.
-fn run_order_watched<T: Scores>(
+/// Runs the problem `space` of `robot` in `world` like [`run_order_with`],
+/// calling `before_each` with the exact strategy's state before each test
+/// is made.
+fn run_watched<S: ModelSpace, T: Scores>(
     robot: &Robot,
     world: &World,
+    space: S,
     truth: Model,
     seed: u64,
     params: Params,
     mut before_each: impl FnMut(&Exact<T>),
 ) -> crate::identify::Outcome {
     let start = JointVector::zeros(robot.modules().len()).unwrap();
-    let space = OrderSpace::new(robot).unwrap();
     let mut plant = Plant::new(
         robot.clone(),
         world.clone(),
@@ -87,7 +89,7 @@ fn run_order_watched<T: Scores>(
         seed,
     )
     .unwrap();
-    let mut identifier = Identifier::<OrderSpace, 12, 512, T>::new(
+    let mut identifier = Identifier::<S, 12, 512, T>::new(
         robot.clone(),
         world.clone(),
         space,
@@ -216,11 +218,18 @@ fn a_sampled_arm_is_identified_only_after_its_best_survived_the_confirming_tests
         let truth = space.unrank(rank).unwrap();
         // Confirming tests in a row just before the end.
         let mut streak = 0;
-        let outcome =
-            run_order_watched::<KeptScores>(&robot, &world, truth, seed as u64, params, |exact| {
+        let outcome = run_watched::<_, KeptScores>(
+            &robot,
+            &world,
+            space.clone(),
+            truth,
+            seed as u64,
+            params,
+            |exact| {
                 streak = if exact.confirming(0) { streak + 1 } else { 0 };
                 assert!(!exact.confident(), "truth {truth}: confident while testing");
-            });
+            },
+        );
         assert_eq!(outcome.reason, StopReason::Confident, "truth {truth}");
         assert_eq!(outcome.fittest, truth, "truth {truth}");
         assert!(
@@ -748,6 +757,45 @@ fn a_true_twin_beside_another_arm_is_reported_indistinguishable_after_barren_pat
         twin,
         2 * ExactParams::DEFAULT.barren_patience,
     );
+}
+
+#[test]
+fn a_tie_of_all_nine_candidates_that_nothing_parts_ends_after_barren_patience() {
+    // The axes problem of a three-module arm that cannot touch anything:
+    // no obstacle, no link pair checked against each other. Its 9
+    // candidates stay tied at every test, more than FOCUS_CANDIDATES.
+    let modules: std::vec::Vec<crate::kinematics::Module> = [0.15, 0.2, 0.25]
+        .iter()
+        .map(|&length| straight_module_within_two(length, crate::kinematics::Axis::X))
+        .collect();
+    let arm = Arm {
+        mount: Pose::translation(0.0, 0.0, 0.2),
+        first: 0,
+        len: 3,
+    };
+    let robot = Robot::new(&modules, &[arm], 2).unwrap();
+    let world = World::new(&[]).unwrap();
+    let space = AxesSpace::new(&robot, &[0]).unwrap();
+    assert!(space.size() as usize > FOCUS_CANDIDATES, "premise");
+    let barren_patience = ExactParams::DEFAULT.barren_patience;
+    for (seed, rank) in [(1, 1), (2, 2)] {
+        let truth = space.unrank(rank).unwrap();
+        let outcome = run_watched::<_, InlineScores<16>>(
+            &robot,
+            &world,
+            space.clone(),
+            truth,
+            seed,
+            params(Strategy::Exact),
+            |_| {},
+        );
+        assert_eq!(outcome.reason, StopReason::Indistinguishable, "seed {seed}");
+        assert!(
+            outcome.tests >= barren_patience && outcome.tests < 2 * barren_patience,
+            "seed {seed}: {} tests",
+            outcome.tests
+        );
+    }
 }
 
 #[test]
