@@ -799,6 +799,43 @@ fn a_tie_of_all_nine_candidates_that_nothing_parts_ends_after_barren_patience() 
 }
 
 #[test]
+fn only_a_tie_among_few_judged_or_of_all_judged_is_looked_at_for_barrenness() {
+    let robot = testing::arm4();
+    let space = OrderSpace::new(&robot).unwrap();
+    let mut exact = Exact::<InlineScores<64>>::new(&space, &robot, ExactParams::DEFAULT).unwrap();
+    let mut rng = Xoshiro256PlusPlus::seed_from_u64(1);
+    // Mismatches by rank (5 is live but too far behind to be judged).
+    let mut looked_at = |mismatches: &dyn Fn(usize) -> u8, poses: usize| {
+        for (rank, score) in exact.scores.as_mut_slice().iter_mut().enumerate() {
+            *score = mismatches(rank);
+        }
+        exact.rescore(0);
+        let mut sample = heapless::Vec::new();
+        exact.likeliest(0, ExactParams::DEFAULT.sample, &mut rng, &mut sample);
+        exact.tie_may_be_barren(&exact.factors[0], &sample, poses)
+    };
+    let poses = 2048;
+    let beside = |others: usize| {
+        move |rank: usize| match rank {
+            0 | 1 => 0,
+            r if r < 2 + others => 1,
+            _ => 5,
+        }
+    };
+    assert!(
+        !looked_at(&|rank| if rank == 0 { 0 } else { 5 }, poses),
+        "no tie"
+    );
+    assert!(looked_at(&beside(6), poses), "a tie among 8 judged");
+    assert!(!looked_at(&beside(7), poses), "a tie among 9 judged");
+    assert!(looked_at(&|_| 0, poses), "a tie of all 24");
+    assert!(
+        !looked_at(&|_| 0, 23 * MIN_BARREN_DRAWS),
+        "a tie of 24, too few poses for it"
+    );
+}
+
+#[test]
 fn a_free_verdict_holds_between_the_checked_points() {
     // arm4's links and axes with encoders of 0.03°, so that what a free
     // verdict must cover is the motion between checked points. Small balls
