@@ -10,7 +10,7 @@
 //! whose posed capsules, grown by the contact margin, touch those of the
 //! other arms' likely candidates is *uncertain* for that
 //! motion and is not scored by it (the still candidates beyond the first
-//! [`STILL_CAPSULES`] capsules are judged by the box around their links),
+//! `STILL_CAPSULES` capsules are judged by the box around their links),
 //! unless the other arm is identified and the candidate, shrunk by its
 //! margin, touches that arm's model shrunk by the other's: then it touches
 //! as surely as it would touch the world.
@@ -55,7 +55,7 @@
 //! motion is informative, the arm makes the one that most candidates
 //! predict free of contact and clear at its end, so that it gets somewhere
 //! new, unless an identified arm can first move to where it is an obstacle
-//! that tells them apart ([`Exact::reposition`]); after `patience` tests
+//! that tells them apart (`Exact::reposition`); after `patience` tests
 //! in a row with no informative motion (when an arm's best is tied, one
 //! that changes the tie), the candidates left are [`Exact::stuck`]:
 //! indistinguishable by contact. Sooner, after `barren_patience` such
@@ -69,10 +69,10 @@
 //!
 //! Memory: one byte per candidate of every arm (10,080 for the Baxter
 //! order problem, 2,916 for its axes), in a [`Scores`] store, plus which still
-//! candidates the chosen test drew (a [`StillPick`] each, 2 KB on a 32-bit
+//! candidates the chosen test drew (a `StillPick` each, 2 KB on a 32-bit
 //! target); [`Exact::select`] and [`Exact::observe`] pose them on the stack
-//! (a [`Still`], about 11 KB: a box and a weight each, and
-//! [`STILL_CAPSULES`] posed capsules), next to [`MAX_SAMPLE`] arm slices
+//! (a `Still`, about 11 KB: a box and a weight each, and
+//! `STILL_CAPSULES` posed capsules), next to [`MAX_SAMPLE`] arm slices
 //! (a byte per slot, 4 KB).
 //!
 //! An arm with more candidates than [`ExactParams::sampled_above`] (10
