@@ -1,5 +1,6 @@
 //! `[algorithm]` (the paper's method) and `[exact]` (the exact strategy).
 
+use super::problem::SpaceName;
 use bodyschema_core::exact::ExactParams;
 use bodyschema_core::identify::{Error, Parameter, Strategy};
 use serde::Deserialize;
@@ -44,19 +45,17 @@ pub(super) fn parameter_key(error: &Error) -> &'static str {
     }
 }
 
-/// The method's parameters (Table I and Algorithm 1).
-#[derive(Deserialize, Debug, Clone, PartialEq)]
-#[serde(deny_unknown_fields)]
+/// The method's parameters (Table I and Algorithm 1), every key given:
+/// [`AlgorithmFile::resolve`] fills in what the file omits.
+#[derive(Debug, Clone, PartialEq)]
 pub struct AlgorithmSection {
     /// `exact` (the default) or `paper`.
-    #[serde(default = "default_strategy")]
     pub strategy: StrategyName,
     /// μ + λ.
     pub population: usize,
     /// λ/μ.
     pub children_per_parent: usize,
-    /// Deterministic tournament size; omitted: μ + λ (Table I).
-    #[serde(default)]
+    /// Deterministic tournament size; `None`: μ + λ (Table I).
     pub tournament: Option<usize>,
     pub tests_per_iteration: u32,
     pub max_iterations: u32,
@@ -64,25 +63,87 @@ pub struct AlgorithmSection {
     pub alpha: usize,
     /// β.
     pub beta: usize,
-    /// γ; omitted: (μ + λ)/3 (Table I).
-    #[serde(default)]
+    /// γ; `None`: (μ + λ)/3 (Table I).
     pub gamma: Option<usize>,
     pub step_size: f32,
-    #[serde(default = "default_sensor_pdf")]
     pub sensor_pdf: SensorPdfName,
-    #[serde(default = "default_path_checks")]
     pub path_checks: usize,
     pub seed_probability: f32,
-    #[serde(default = "default_max_redraws")]
     pub max_redraws: u32,
-    /// Tests the confident stop rule needs; omitted: 3 iterations' worth.
-    #[serde(default)]
+    /// Tests the confident stop rule needs; `None`: 3 iterations' worth.
     pub confirm_tests: Option<u32>,
     /// Per-element probability of the exchange operator, in (0, 1];
-    /// omitted: the paper's, 1/N over all N modules (order) or 1/(unknown
+    /// `None`: the paper's, 1/N over all N modules (order) or 1/(unknown
     /// axes) (axes).
-    #[serde(default)]
     pub mutation_rate: Option<f32>,
+}
+
+/// `[algorithm]` as written: any key may be omitted, or the whole section.
+#[derive(Deserialize, Debug, Clone, Default, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub(super) struct AlgorithmFile {
+    strategy: Option<StrategyName>,
+    population: Option<usize>,
+    children_per_parent: Option<usize>,
+    tournament: Option<usize>,
+    tests_per_iteration: Option<u32>,
+    max_iterations: Option<u32>,
+    alpha: Option<usize>,
+    beta: Option<usize>,
+    gamma: Option<usize>,
+    step_size: Option<f32>,
+    sensor_pdf: Option<SensorPdfName>,
+    path_checks: Option<usize>,
+    seed_probability: Option<f32>,
+    max_redraws: Option<u32>,
+    confirm_tests: Option<u32>,
+    pub(super) mutation_rate: Option<f32>,
+}
+
+impl AlgorithmFile {
+    /// The section with Table I's values for `space` where a key is
+    /// omitted (μ + λ = 90 and 30 tests an iteration for order, 60 and 10
+    /// for axes; λ/μ = 5, 50 iterations, α = β = 5), μ + λ cut to the
+    /// largest multiple of 1 + λ/μ within the space's `models` (with λ/μ
+    /// omitted and fewer than 6 models: all of them, one parent), the
+    /// shipped configs' 2 rad step and seed probability 0.01, the exact
+    /// strategy, a uniform joint-sensor PDF, 1 path check and 1,000 redraws.
+    pub(super) fn resolve(&self, space: SpaceName, models: usize) -> AlgorithmSection {
+        let (table_population, table_tests) = match space {
+            SpaceName::Order => (90, 30),
+            SpaceName::Axes => (60, 10),
+        };
+        let (population, children_per_parent) = match (self.population, self.children_per_parent) {
+            (Some(population), children) => (population, children.unwrap_or(5)),
+            (None, children) => {
+                let group = children.unwrap_or(5) + 1;
+                let most = table_population.min(models.max(1));
+                match most / group * group {
+                    0 if children.is_none() => (most, most - 1),
+                    0 => (group, group - 1),
+                    population => (population, group - 1),
+                }
+            }
+        };
+        AlgorithmSection {
+            strategy: self.strategy.unwrap_or(StrategyName::Exact),
+            population,
+            children_per_parent,
+            tournament: self.tournament,
+            tests_per_iteration: self.tests_per_iteration.unwrap_or(table_tests),
+            max_iterations: self.max_iterations.unwrap_or(50),
+            alpha: self.alpha.unwrap_or(5),
+            beta: self.beta.unwrap_or(5),
+            gamma: self.gamma,
+            step_size: self.step_size.unwrap_or(2.0),
+            sensor_pdf: self.sensor_pdf.unwrap_or(SensorPdfName::Uniform),
+            path_checks: self.path_checks.unwrap_or(1),
+            seed_probability: self.seed_probability.unwrap_or(0.01),
+            max_redraws: self.max_redraws.unwrap_or(1000),
+            confirm_tests: self.confirm_tests,
+            mutation_rate: self.mutation_rate,
+        }
+    }
 }
 
 /// The identification strategies, by config and command-line name.
@@ -104,10 +165,6 @@ impl StrategyName {
             StrategyName::Paper => Strategy::Paper,
         }
     }
-}
-
-fn default_strategy() -> StrategyName {
-    StrategyName::Exact
 }
 
 /// The exact strategy's parameters; omitted keys take the core's defaults.
@@ -171,16 +228,6 @@ impl ExactSection {
             sample_start: self.sample_start,
         }
     }
-}
-
-fn default_sensor_pdf() -> SensorPdfName {
-    SensorPdfName::Uniform
-}
-fn default_path_checks() -> usize {
-    1
-}
-fn default_max_redraws() -> u32 {
-    1000
 }
 
 #[derive(Deserialize, Debug, Clone, Copy, PartialEq, Eq)]

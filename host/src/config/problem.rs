@@ -2,7 +2,9 @@
 //! loaded [`Problem`].
 
 use super::ConfigError;
-use super::algorithm::{AlgorithmSection, ExactSection, SensorPdfName, parameter_key};
+use super::algorithm::{
+    AlgorithmFile, AlgorithmSection, ExactSection, SensorPdfName, parameter_key,
+};
 use super::bus::BusSection;
 use super::robot::{RobotSetup, load_robot};
 use super::source::{Parsed, Source, parse_toml};
@@ -40,7 +42,8 @@ struct ProblemFile {
     /// The robot-and-world file, relative to this one.
     robot: String,
     problem: ProblemSection,
-    algorithm: AlgorithmSection,
+    #[serde(default)]
+    algorithm: AlgorithmFile,
     #[serde(default)]
     exact: ExactSection,
     #[serde(default)]
@@ -190,13 +193,15 @@ impl Problem {
                 .map_err(|e| error("algorithm.mutation_rate", format!("{e}, found {rate}")))?,
             None => space,
         };
+        let models = usize::try_from(space.size()).unwrap_or(usize::MAX);
+        let algorithm = file.algorithm.resolve(file.problem.space, models);
         let problem = Problem {
             source: source.name(),
             setup,
             space_name: file.problem.space,
             joints: file.problem.joints,
             space,
-            algorithm: file.algorithm.clone(),
+            algorithm,
             exact: file.exact.clone(),
             simulation: file.simulation.clone(),
             bus: file.bus.clone(),

@@ -500,3 +500,47 @@ fn every_problem_file_in_configs_loads() {
     }
     assert!(loaded >= 12, "{loaded} problem files");
 }
+
+#[test]
+fn an_omitted_algorithm_section_takes_table_one_within_the_space() {
+    let load = |name: &str, problem: &str, robot: Option<&str>| {
+        let path = write(name, problem, robot);
+        let problem = Problem::load(path.to_str().unwrap()).unwrap();
+        let a = problem.algorithm;
+        (
+            a.strategy,
+            a.population,
+            a.children_per_parent,
+            a.tests_per_iteration,
+        )
+    };
+    let problem = |space: &str| format!("robot = \"robot.toml\"\n[problem]\n{space}\n");
+    // Baxter: Table I's μ + λ and tests an iteration, the exact strategy.
+    let baxter = Some(embedded("baxter.toml"));
+    assert_eq!(
+        load("table1-order", &problem("space = \"order\""), baxter),
+        (StrategyName::Exact, 90, 5, 30)
+    );
+    assert_eq!(
+        load("table1-axes", &problem("space = \"axes\""), baxter),
+        (StrategyName::Exact, 60, 5, 10)
+    );
+    // arm4: 24 orders and 27 axes models, fewer than Table I's μ + λ.
+    assert_eq!(
+        load("small-order", &problem("space = \"order\""), None).1,
+        24
+    );
+    assert_eq!(load("small-axes", &problem("space = \"axes\""), None).1, 24);
+    // 3 models: all of them, one parent.
+    let three = problem("space = \"axes\"\nknown_axes = [0, 1, 2]");
+    assert_eq!(
+        load("three-models", &three, None),
+        (StrategyName::Exact, 3, 2, 10)
+    );
+    // Given keys are kept; a λ/μ given with too few models is refused by name.
+    let given = problem("space = \"order\"") + "[algorithm]\nchildren_per_parent = 2\n";
+    assert_eq!(load("given", &given, None).1, 24);
+    let too_few = three + "[algorithm]\nchildren_per_parent = 5\n";
+    let error = load_error("too-few", &too_few, None);
+    assert_eq!(error.key, "algorithm.population", "{error}");
+}
