@@ -46,7 +46,7 @@ pub(super) fn parameter_key(error: &Error) -> &'static str {
 }
 
 /// The method's parameters (Table I and Algorithm 1), every key given:
-/// [`AlgorithmFile::resolve`] fills in what the file omits.
+/// [`Problem::load`](super::Problem::load) fills in what the file omits.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AlgorithmSection {
     /// `exact` (the default) or `paper`.
