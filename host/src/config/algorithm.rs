@@ -79,7 +79,7 @@ pub struct AlgorithmSection {
 }
 
 /// `[algorithm]` as written: any key may be omitted, or the whole section.
-#[derive(Deserialize, Debug, Clone, Default, PartialEq)]
+#[derive(Deserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
 pub(super) struct AlgorithmFile {
     strategy: Option<StrategyName>,
